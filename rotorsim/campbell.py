@@ -1,0 +1,141 @@
+"""Campbell diagrams and critical speeds.
+
+By ratio (the method of this package): each ratio n gives whirl speeds
+omega_k(n), i.e. the points (Omega, omega) = (n omega_k, omega_k) where the
+ray omega = Omega/n crosses the diagram.  Forward branches come from n > 0,
+backward ones from n < 0, and branch k is the k-th whirl speed at every ratio
+(absent, NaN, where that ratio has fewer).  The synchronous critical speeds
+are the rays n = +1 (forward) and n = -1 (backward), solved exactly.
+
+By speed (the cross-check): the quadratic problem at each spin speed.
+
+Examples
+--------
+>>> from rotorsim.model import Material, Rotor, Section, Support
+>>> from rotorsim.assembly import assemble
+>>> rotor = Rotor("shaft", (Section(0.6, 8, Material(2e11, 7810.0), diameter=0.015),),
+...               supports=(Support(0.0), Support(0.6)))
+>>> crit = critical_speeds(assemble(rotor), modes=1)
+>>> crit.forward.round(1), crit.backward.round(1)
+(array([520.4]), array([520.2]))
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .assembly import Model
+from .eigen import RatioSolver
+from .quadratic import SpeedSolver
+
+#: A Campbell diagram by default reaches this factor above the highest critical speed.
+MAX_SPEED_MARGIN = 1.25
+
+
+@dataclass(frozen=True, eq=False)
+class CriticalSpeeds:
+    """Synchronous critical speeds (rad/s), ascending: forward (n = +1) and backward (n = -1)."""
+
+    forward: np.ndarray
+    backward: np.ndarray
+
+
+@dataclass(frozen=True, eq=False)
+class Branch:
+    """One tracked branch: ratios n and the points (spin, whirl), NaN where the mode is absent."""
+
+    mode: int
+    direction: str
+    ratios: np.ndarray
+    spin: np.ndarray
+    whirl: np.ndarray
+
+
+@dataclass(frozen=True, eq=False)
+class CampbellDiagram:
+    """A Campbell diagram by ratio sweep, with its critical speeds."""
+
+    rotor: str
+    scheme: str
+    max_speed: float
+    forward: tuple[Branch, ...]
+    backward: tuple[Branch, ...]
+    critical: CriticalSpeeds
+
+    @property
+    def branches(self) -> tuple[Branch, ...]:
+        return self.forward + self.backward
+
+
+@dataclass(frozen=True, eq=False)
+class SpeedCampbell:
+    """A Campbell diagram by speed: forward and backward whirl (len(speeds), modes), NaN-padded."""
+
+    speeds: np.ndarray
+    forward: np.ndarray
+    backward: np.ndarray
+
+
+def critical_speeds(model: Model, modes: int = 4, solver: RatioSolver | None = None) -> CriticalSpeeds:
+    """Forward (n = +1) and backward (n = -1) synchronous critical speeds."""
+    solver = solver or RatioSolver(model)
+    return CriticalSpeeds(solver.solve(1.0, modes).speeds, solver.solve(-1.0, modes).speeds)
+
+
+def _padded(rows: list[np.ndarray], modes: int) -> np.ndarray:
+    out = np.full((len(rows), modes), np.nan)
+    for i, row in enumerate(rows):
+        out[i, :len(row)] = row[:modes]
+    return out
+
+
+def _branches(solver: RatioSolver, ratios: np.ndarray, modes: int, direction: str) -> tuple[Branch, ...]:
+    whirl = _padded([solver.solve(n, modes).speeds for n in ratios], modes)
+    spin = np.abs(ratios)[:, None] * whirl
+    return tuple(Branch(k + 1, direction, ratios, spin[:, k], whirl[:, k]) for k in range(modes))
+
+
+def _ratio_grid(n_max: float, points: int, sign: float) -> np.ndarray:
+    """n = 0 and geometric steps up to n_max: every branch gets points from low speed to the top."""
+    return sign * np.concatenate([[0.0], np.geomspace(n_max * 1e-3, n_max, points - 1)])
+
+
+def _backward_reach(solver: RatioSolver, max_speed: float, n: float) -> float:
+    """A ratio |n| at which the lowest backward branch lies beyond max_speed."""
+    for _ in range(60):
+        w = solver.solve(-n, 1).speeds
+        if len(w) == 0 or n * w[0] >= max_speed:
+            return n
+        n *= 2
+    return n
+
+
+def campbell(model: Model, modes: int = 4, max_speed: float | None = None, points: int = 50) -> CampbellDiagram:
+    """Campbell diagram by ratio sweep up to ``max_speed`` (rad/s), ``points`` ratios per direction.
+
+    ``max_speed`` defaults to :data:`MAX_SPEED_MARGIN` times the highest
+    critical speed of the modes asked for.
+    """
+    if points < 2:
+        raise ValueError(f"points must be >= 2, got {points}")
+    solver = RatioSolver(model)
+    crit = critical_speeds(model, modes, solver)
+    if max_speed is None:
+        max_speed = MAX_SPEED_MARGIN * float(np.concatenate([crit.forward, crit.backward]).max())
+    if not max_speed > 0:
+        raise ValueError(f"max_speed must be > 0, got {max_speed}")
+    w0 = solver.solve(0.0, 1).speeds[0]
+    n_fwd = 1.05 * max_speed / w0   # forward branches stiffen: omega_k(n) >= omega_1(0)
+    n_bwd = _backward_reach(solver, max_speed, n_fwd)
+    forward = _branches(solver, _ratio_grid(n_fwd, points, 1.0), modes, "forward")
+    backward = _branches(solver, _ratio_grid(n_bwd, points, -1.0), modes, "backward")
+    return CampbellDiagram(model.rotor.name, model.scheme, float(max_speed), forward, backward, crit)
+
+
+def campbell_by_speed(model: Model, speeds, modes: int = 4) -> SpeedCampbell:
+    """Whirl speeds at each spin speed, from the quadratic problem (one K factorization)."""
+    solver = SpeedSolver(model)
+    results = [solver.solve(float(s), modes) for s in speeds]
+    return SpeedCampbell(np.asarray(speeds, dtype=float), _padded([r.forward for r in results], modes),
+                         _padded([r.backward for r in results], modes))

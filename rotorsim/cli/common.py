@@ -1,0 +1,79 @@
+"""Pieces shared by the commands: argument types, rotor loading, JSON and table output."""
+from __future__ import annotations
+
+import json
+import math
+import sys
+
+import numpy as np
+
+from ..assembly import Model, assemble
+from ..elements import SCHEMES
+from ..io import load_rotor
+
+
+class UsageError(ValueError):
+    """A command-line argument that cannot be used."""
+
+
+def positive_int(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise UsageError(f"expected an integer >= 1, got {text!r}") from None
+    if value < 1:
+        raise UsageError(f"expected an integer >= 1, got {text!r}")
+    return value
+
+
+def finite_float(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise UsageError(f"expected a number, got {text!r}") from None
+    if not math.isfinite(value):
+        raise UsageError(f"expected a finite number, got {text!r}")
+    return value
+
+
+def add_rotor_args(parser, modes: bool = True) -> None:
+    parser.add_argument("rotor", metavar="ROTOR.toml", help="rotor file (TOML, SI units)")
+    parser.add_argument("--scheme", choices=SCHEMES, default="consistent",
+                        help="mass and gyroscopic matrices (default: consistent)")
+    if modes:
+        parser.add_argument("--modes", type=positive_int, default=4, help="number of modes (default: 4)")
+    parser.add_argument("--json", action="store_true", help="machine-readable output on stdout")
+
+
+def load_model(args) -> Model:
+    return assemble(load_rotor(args.rotor), args.scheme)
+
+
+def check_modes(args, model: Model) -> None:
+    if args.modes >= model.n_dof:
+        raise UsageError(f"--modes {args.modes}: the model of {args.rotor} has only {model.n_dof} DOF; "
+                         f"ask for at most {model.n_dof - 1}")
+
+
+def _clean(value):
+    if isinstance(value, np.ndarray):
+        return [_clean(v) for v in value.tolist()]
+    if isinstance(value, (list, tuple)):
+        return [_clean(v) for v in value]
+    if isinstance(value, dict):
+        return {k: _clean(v) for k, v in value.items()}
+    if isinstance(value, (float, np.floating)):
+        return None if not math.isfinite(value) else float(value)
+    if isinstance(value, np.integer):
+        return int(value)
+    return value
+
+
+def print_json(doc: dict) -> None:
+    """JSON on stdout; NaN becomes null (absent whirl speeds)."""
+    json.dump(_clean(doc), sys.stdout, indent=1)
+    sys.stdout.write("\n")
+
+
+def speeds_text(values) -> str:
+    return "  ".join(f"{v:10.1f}" for v in values) if len(values) else "(none)"

@@ -1,0 +1,100 @@
+"""``rotorsim whirl``, ``critical`` and ``campbell``."""
+from __future__ import annotations
+
+from pathlib import Path
+
+from ..campbell import campbell, critical_speeds
+from ..eigen import RatioSolver
+from ..plots import campbell_figure, save_figure
+from ..quadratic import SpeedSolver
+from .common import UsageError, add_rotor_args, check_modes, finite_float, load_model, print_json, speeds_text
+
+
+def register(sub) -> None:
+    p = sub.add_parser("whirl", help="whirl speeds at fixed spin/whirl ratios or fixed spin speeds")
+    add_rotor_args(p)
+    p.add_argument("--ratio", type=finite_float, nargs="+", metavar="N",
+                   help="spin/whirl ratios n = Omega/omega (> 0 forward, < 0 backward; default: 0 1 -1)")
+    p.add_argument("--speed", type=finite_float, nargs="+", metavar="W", help="spin speeds Omega (rad/s)")
+    p.set_defaults(run=run_whirl)
+
+    p = sub.add_parser("critical", help="forward (n = +1) and backward (n = -1) critical speeds")
+    add_rotor_args(p)
+    p.set_defaults(run=run_critical)
+
+    p = sub.add_parser("campbell", help="Campbell diagram by ratio sweep (PNG figure)")
+    add_rotor_args(p)
+    p.add_argument("--max-speed", type=finite_float, metavar="W",
+                   help="highest spin speed shown (rad/s; default: 1.25 x the highest critical speed)")
+    p.add_argument("--points", type=int, default=50, help="ratios per direction (default: 50)")
+    p.add_argument("--out", metavar="FILE.png", help="figure file (default: <rotor>-campbell.png)")
+    p.set_defaults(run=run_campbell)
+
+
+def run_whirl(args) -> int:
+    model = load_model(args)
+    check_modes(args, model)
+    if any(s < 0 for s in args.speed or ()):
+        raise UsageError(f"--speed: spin speeds must be >= 0, got {min(args.speed)}")
+    ratios = args.ratio if args.ratio is not None else ([] if args.speed else [0.0, 1.0, -1.0])
+    doc = {"rotor": model.rotor.name, "scheme": model.scheme, "units": "rad/s"}
+    if ratios:
+        solver = RatioSolver(model)
+        doc["ratios"] = [{"n": n, "whirl_speeds": solver.solve(n, args.modes).speeds} for n in ratios]
+    if args.speed:
+        solver = SpeedSolver(model)
+        found = [solver.solve(w, args.modes) for w in args.speed]
+        doc["speeds"] = [{"speed": r.speed, "forward": r.forward, "backward": r.backward} for r in found]
+    if args.json:
+        print_json(doc)
+        return 0
+    print(f"{model.rotor.name} ({model.scheme}): whirl speeds in rad/s")
+    for row in doc.get("ratios", []):
+        print(f"  n = {row['n']:+7.3f}   {speeds_text(row['whirl_speeds'])}")
+    for row in doc.get("speeds", []):
+        print(f"  Omega = {row['speed']:9.1f}   forward  {speeds_text(row['forward'])}")
+        print(f"  {'':17s} backward {speeds_text(row['backward'])}")
+    return 0
+
+
+def run_critical(args) -> int:
+    model = load_model(args)
+    check_modes(args, model)
+    crit = critical_speeds(model, args.modes)
+    if args.json:
+        print_json({"rotor": model.rotor.name, "scheme": model.scheme, "units": "rad/s",
+                    "forward": crit.forward, "backward": crit.backward})
+        return 0
+    print(f"{model.rotor.name} ({model.scheme}): critical speeds in rad/s")
+    print(f"  forward  (n = +1)  {speeds_text(crit.forward)}")
+    print(f"  backward (n = -1)  {speeds_text(crit.backward)}")
+    return 0
+
+
+def _branch_doc(b) -> dict:
+    return {"mode": b.mode, "ratios": b.ratios, "spin": b.spin, "whirl": b.whirl}
+
+
+def run_campbell(args) -> int:
+    model = load_model(args)
+    check_modes(args, model)
+    if args.max_speed is not None and args.max_speed <= 0:
+        raise UsageError(f"--max-speed must be > 0, got {args.max_speed}")
+    if args.points < 2:
+        raise UsageError(f"--points must be >= 2, got {args.points}")
+    diagram = campbell(model, args.modes, args.max_speed, args.points)
+    out = Path(args.out) if args.out else Path(f"{Path(args.rotor).stem}-campbell.png")
+    if not out.parent.is_dir():
+        raise UsageError(f"--out {out}: folder {out.parent} does not exist")
+    save_figure(campbell_figure(diagram), out)
+    if args.json:
+        print_json({"rotor": diagram.rotor, "scheme": diagram.scheme, "units": "rad/s",
+                    "max_speed": diagram.max_speed, "figure": str(out),
+                    "critical": {"forward": diagram.critical.forward, "backward": diagram.critical.backward},
+                    "forward": [_branch_doc(b) for b in diagram.forward],
+                    "backward": [_branch_doc(b) for b in diagram.backward]})
+        return 0
+    print(f"{diagram.rotor} ({diagram.scheme}): Campbell diagram up to {diagram.max_speed:.1f} rad/s -> {out}")
+    print(f"  forward critical speeds  {speeds_text(diagram.critical.forward)}")
+    print(f"  backward critical speeds {speeds_text(diagram.critical.backward)}")
+    return 0

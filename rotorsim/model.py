@@ -1,0 +1,252 @@
+"""The rotor as data: shaft sections, rigid discs, supports and damping.
+
+Every part is a frozen dataclass that checks its own values when it is
+made; :class:`Rotor` checks how the parts fit together (discs and supports on
+nodes, no rigid-body motion).  Errors are :class:`RotorInputError`, a
+``ValueError`` whose ``item`` names the part ("section 2") and whose message
+names the key and the value.
+
+Examples
+--------
+>>> steel = Material(E=2.0e11, rho=7810.0)
+>>> rotor = Rotor(
+...     name="pinned shaft",
+...     sections=(Section(length=0.6, elements=6, material=steel, diameter=0.015),),
+...     supports=(Support(at=0.0), Support(at=0.6)),
+... )
+>>> rotor.n_nodes, round(rotor.node_positions[1], 3)
+(7, 0.1)
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field, replace
+
+import numpy as np
+
+#: Tolerance (m) within which a disc or support position counts as on a node.
+NODE_TOLERANCE = 1e-9
+
+
+class RotorInputError(ValueError):
+    """A rotor description that cannot be analysed.
+
+    Parameters
+    ----------
+    message : str
+        What is wrong, naming the key and the value ("diameter must be > 0,
+        got -0.01").
+    item : str, optional
+        The part it concerns ("section 2", "disc 1"); "" for the rotor itself.
+    """
+
+    def __init__(self, message: str, item: str = ""):
+        self.item = item
+        self.detail = message
+        super().__init__(f"{item}: {message}" if item else message)
+
+    def within(self, item: str) -> "RotorInputError":
+        """The same error, attributed to ``item`` unless it already names one."""
+        return self if self.item else RotorInputError(self.detail, item)
+
+
+def _positive(name: str, value: float, allow_zero: bool = False) -> None:
+    ok = value >= 0 if allow_zero else value > 0
+    if not (math.isfinite(value) and ok):
+        bound = ">= 0" if allow_zero else "> 0"
+        raise RotorInputError(f"{name} must be {bound}, got {value!r}")
+
+
+@dataclass(frozen=True)
+class Material:
+    """Isotropic linear elastic material: Young's modulus E (Pa), density rho (kg/m^3)."""
+
+    E: float
+    rho: float
+
+    def __post_init__(self):
+        _positive("E", self.E)
+        _positive("rho", self.rho)
+
+
+@dataclass(frozen=True)
+class Section:
+    """A uniform span of shaft, divided into equal beam elements.
+
+    Round (``diameter``, optional ``inner_diameter``) or square (``side``);
+    both have equal principal second moments, as the complex-coordinate
+    model requires.
+    """
+
+    length: float
+    elements: int
+    material: Material
+    diameter: float | None = None
+    inner_diameter: float = 0.0
+    side: float | None = None
+
+    def __post_init__(self):
+        _positive("length", self.length)
+        if not isinstance(self.elements, int) or isinstance(self.elements, bool) or self.elements < 1:
+            raise RotorInputError(f"elements must be an integer >= 1, got {self.elements!r}")
+        if (self.diameter is None) == (self.side is None):
+            raise RotorInputError("give either diameter (round) or side (square), not both or neither")
+        if self.side is not None:
+            _positive("side", self.side)
+            if self.inner_diameter:
+                raise RotorInputError("inner_diameter applies to round sections, not to square ones")
+            return
+        _positive("diameter", self.diameter)
+        _positive("inner_diameter", self.inner_diameter, allow_zero=True)
+        if self.inner_diameter >= self.diameter:
+            raise RotorInputError(
+                f"inner_diameter must be < diameter = {self.diameter!r}, got {self.inner_diameter!r}")
+
+    @property
+    def area(self) -> float:
+        """Cross-section area A (m^2)."""
+        if self.side is not None:
+            return self.side**2
+        return math.pi / 4 * (self.diameter**2 - self.inner_diameter**2)
+
+    @property
+    def inertia(self) -> float:
+        """Diametral second moment of area I (m^4); the polar one is 2I."""
+        if self.side is not None:
+            return self.side**4 / 12
+        return math.pi / 64 * (self.diameter**4 - self.inner_diameter**4)
+
+    @property
+    def element_length(self) -> float:
+        return self.length / self.elements
+
+
+@dataclass(frozen=True)
+class Disc:
+    """A rigid disc at ``at`` (m from the left end): mass (kg), Id and Ip (kg m^2)."""
+
+    at: float
+    mass: float
+    Id: float
+    Ip: float
+
+    def __post_init__(self):
+        _positive("at", self.at, allow_zero=True)
+        _positive("mass", self.mass, allow_zero=True)
+        _positive("Id", self.Id, allow_zero=True)
+        _positive("Ip", self.Ip, allow_zero=True)
+
+
+SUPPORT_TYPES = ("pinned", "spring")
+
+
+@dataclass(frozen=True)
+class Support:
+    """An isotropic support at ``at``: ``pinned`` (z = 0, slope free) or ``spring`` (k N/m, c N s/m)."""
+
+    at: float
+    type: str = "pinned"
+    k: float = 0.0
+    c: float = 0.0
+
+    def __post_init__(self):
+        _positive("at", self.at, allow_zero=True)
+        if self.type not in SUPPORT_TYPES:
+            raise RotorInputError(f"type must be one of {', '.join(SUPPORT_TYPES)}, got {self.type!r}")
+        if self.type == "pinned" and (self.k or self.c):
+            raise RotorInputError("k and c apply to spring supports, not to pinned ones")
+        _positive("k", self.k, allow_zero=True)
+        _positive("c", self.c, allow_zero=True)
+
+    @property
+    def restrains(self) -> bool:
+        """Whether it holds the shaft laterally (pinned, or a spring with k > 0)."""
+        return self.type == "pinned" or self.k > 0
+
+
+@dataclass(frozen=True)
+class Damping:
+    """Stationary (non-rotating) Rayleigh damping C = alpha M + beta K."""
+
+    alpha: float = 0.0
+    beta: float = 0.0
+
+    def __post_init__(self):
+        _positive("alpha", self.alpha, allow_zero=True)
+        _positive("beta", self.beta, allow_zero=True)
+
+
+@dataclass(frozen=True)
+class Rotor:
+    """A rotor: sections left to right, discs and supports on nodes, damping."""
+
+    name: str
+    sections: tuple[Section, ...]
+    supports: tuple[Support, ...]
+    discs: tuple[Disc, ...] = ()
+    damping: Damping = field(default_factory=Damping)
+
+    def __post_init__(self):
+        object.__setattr__(self, "sections", tuple(self.sections))
+        object.__setattr__(self, "discs", tuple(self.discs))
+        object.__setattr__(self, "supports", tuple(self.supports))
+        if not self.sections:
+            raise RotorInputError("no [[section]]: a rotor needs at least one shaft section")
+        for kind, parts in (("disc", self.discs), ("support", self.supports)):
+            for i, part in enumerate(parts, 1):
+                self.node_at(part.at, item=f"{kind} {i}")
+        self._check_supported()
+
+    def _check_supported(self) -> None:
+        held = {self.node_at(s.at) for s in self.supports if s.restrains}
+        if len(held) < 2:
+            where = "no supports" if not held else "one support point alone"
+            raise RotorInputError(f"not supported: rigid-body motion ({where}; "
+                                  "a rotor needs lateral restraint at two or more points)")
+
+    @property
+    def length(self) -> float:
+        return float(sum(s.length for s in self.sections))
+
+    @property
+    def node_positions(self) -> np.ndarray:
+        """Axial positions (m) of all nodes, left to right."""
+        edges = np.concatenate([[0.0], np.cumsum([s.length for s in self.sections])])
+        inner = [np.linspace(a, b, s.elements + 1)[1:] for a, b, s in zip(edges[:-1], edges[1:], self.sections)]
+        return np.concatenate([[0.0], *inner])
+
+    @property
+    def n_nodes(self) -> int:
+        return 1 + sum(s.elements for s in self.sections)
+
+    @property
+    def n_elements(self) -> int:
+        return self.n_nodes - 1
+
+    def node_at(self, at: float, item: str = "") -> int:
+        """Index of the node at axial position ``at``.
+
+        Raises
+        ------
+        RotorInputError
+            When ``at`` is not on a node; the message names the nearest nodes.
+        """
+        x = self.node_positions
+        i = int(np.argmin(np.abs(x - at)))
+        if abs(x[i] - at) <= NODE_TOLERANCE * max(1.0, self.length):
+            return i
+        right = int(np.searchsorted(x, at))
+        if right == 0 or right == len(x):
+            raise RotorInputError(f"at = {at!r} is outside the shaft [0, {self.length:g}] m", item)
+        raise RotorInputError(
+            f"at = {at!r} is not on a node; nearest nodes are at {x[right - 1]:.6g} m "
+            f"(node {right - 1}) and {x[right]:.6g} m (node {right})", item)
+
+    def refined(self, factor: int) -> "Rotor":
+        """The same rotor with every element split into ``factor`` elements."""
+        sections = tuple(replace(s, elements=s.elements * factor) for s in self.sections)
+        return replace(self, sections=sections, name=self.name)
+
+    def with_damping(self, damping: Damping) -> "Rotor":
+        """The same rotor with another stationary damping."""
+        return replace(self, damping=damping)

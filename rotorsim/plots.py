@@ -27,8 +27,7 @@ def campbell_figure(diagram: CampbellDiagram) -> Figure:
     for branches, colour, label in ((diagram.forward, FORWARD_COLOUR, "forward"),
                                     (diagram.backward, BACKWARD_COLOUR, "backward")):
         for b in branches:
-            keep = b.spin <= top
-            ax.plot(b.spin[keep], b.whirl[keep], color=colour, lw=1.5,
+            ax.plot(b.spin, b.whirl, color=colour, lw=1.5,
                     label=label if b.mode == 1 else None)
     ax.plot([0, top], [0, top], color="0.3", ls="--", lw=1, label=r"synchronous $\Omega=\omega$")
     for speeds, colour, marker, tag in ((diagram.critical.forward, FORWARD_COLOUR, "o", "F"),

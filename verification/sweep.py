@@ -1,0 +1,81 @@
+"""Planning a run-up through one predicted critical speed: window, sweep rate, step, damping shift.
+
+Sweep shift (Zhi et al., Measurement 201 (2022) 111681): a linear sweep at
+df/dt (Hz/s) through a mode of frequency f_n (Hz) and quality factor
+Q = 1/(2 zeta) moves the response peak by
+
+    delta f / f_n ~= 0.518 eta^0.576 / Q,     eta = Q^2 (df/dt) / f_n^2,
+
+later on a run-up, earlier on a run-down; the mean of the two cancels the
+first-order shift.  :func:`plan` inverts this for a target shift.
+
+Damping shift (one mode, steady state): the peak of a response to a force
+growing as Omega^2 (unbalance) lies at omega_n / sqrt(1 - 2 zeta^2); of a
+constant-amplitude force (backward, ratio) at omega_n sqrt(1 - 2 zeta^2).
+
+The modal damping ratio of an undamped fixed-ratio mode Z at whirl speed
+omega is zeta = omega Z^T C Z / (2 Z^T K Z): the modal equation is
+k* - omega^2 (m* - n g*) + j omega c* with k* = omega^2 (m* - n g*).
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+#: Target shift of each single run-up's peak (fraction of the critical speed).
+TARGET_SHIFT = 0.0125
+#: Half-width of the sweep window as a multiple of the target shift, and its floor.
+WINDOW_PER_SHIFT = 4.0
+MIN_WINDOW = 0.05
+#: Fraction of the gap to the nearest other critical speed of the same ratio the window may use.
+GAP_FRACTION = 0.45
+#: Step: omega h at the top of the window (Newmark's frequency error is (omega h)^2 / 12).
+OMEGA_H = 0.03
+
+
+@dataclass(frozen=True)
+class SweepPlan:
+    """Spin speeds (rad/s) of the window, sweep rate (rad/s^2), time step (s), expected shift."""
+
+    low: float
+    high: float
+    rate: float
+    dt: float
+    sweep_shift: float
+
+
+def modal_damping(omega: float, shape: np.ndarray, K, C) -> float:
+    """zeta = omega Z^T C Z / (2 Z^T K Z) of a real fixed-ratio mode shape."""
+    return float(omega * (shape @ (C @ shape)) / (2 * (shape @ (K @ shape))))
+
+
+def damping_shift(zeta: float, ratio: float) -> float:
+    """Factor from the undamped critical speed to the steady-state response peak."""
+    root = math.sqrt(max(1 - 2 * zeta**2, 1e-12))
+    return 1 / root if ratio == 1 else root
+
+
+def sweep_shift(zeta: float, whirl: float, whirl_rate: float) -> float:
+    """Zhi et al.'s relative peak shift of one linear sweep (whirl frequency in rad/s, rate in rad/s^2)."""
+    q = 1 / (2 * zeta)
+    f = whirl / (2 * math.pi)
+    eta = q * q * (whirl_rate / (2 * math.pi)) / f**2
+    return 0.518 * eta**0.576 / q
+
+
+def plan(spin: float, ratio: float, zeta: float, neighbours: list[float]) -> SweepPlan:
+    """A window about the critical spin speed ``spin`` clear of ``neighbours`` (other critical spin
+    speeds of the same ratio), a sweep rate for :data:`TARGET_SHIFT` (less if the window is
+    narrow), and a step resolving the whirl at the window's top."""
+    gap = min([abs(s / spin - 1) for s in neighbours if s != spin], default=math.inf)
+    half = min(max(MIN_WINDOW, WINDOW_PER_SHIFT * TARGET_SHIFT), GAP_FRACTION * gap)
+    shift = min(TARGET_SHIFT, half / WINDOW_PER_SHIFT)
+    q = 1 / (2 * zeta)
+    whirl = spin / abs(ratio)
+    eta = (shift * q / 0.518) ** (1 / 0.576)
+    whirl_rate = 2 * math.pi * eta * (whirl / (2 * math.pi)) ** 2 / q**2
+    rate = whirl_rate * abs(ratio)
+    return SweepPlan(spin * (1 - half), spin * (1 + half), rate, OMEGA_H / (whirl * (1 + half)),
+                     sweep_shift(zeta, whirl, whirl_rate))

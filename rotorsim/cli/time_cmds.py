@@ -1,0 +1,179 @@
+"""``rotorsim runup`` and ``rotorsim verify``."""
+from __future__ import annotations
+
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+from ..excitation import BackwardForce, RatioForce, Unbalance
+from ..profiles import ProfileError, SpeedProfile
+from ..timestep import default_dt, speed_limit
+from ..transient import TransientError
+from .common import UsageError, add_rotor_args, finite_float, load_model, print_json
+from .engines import ENGINES, engine_function
+from ..responsefile import write_response
+from .progress import ProgressBar
+
+EXCITATIONS = "unbalance|backward|ratio:N"
+
+
+def register(sub) -> None:
+    p = sub.add_parser("runup", help="simulate a run-up (or run-down, or constant speed) in time")
+    add_rotor_args(p, modes=False)
+    p.add_argument("--from", dest="start", type=finite_float, required=True, metavar="W0",
+                   help="spin speed at the start (rad/s)")
+    p.add_argument("--to", dest="stop", type=finite_float, required=True, metavar="W1",
+                   help="spin speed at the end (rad/s)")
+    how = p.add_mutually_exclusive_group()
+    how.add_argument("--rate", type=finite_float, metavar="A", help="sweep rate (rad/s^2, > 0)")
+    how.add_argument("--duration", type=finite_float, metavar="T", help="duration (s)")
+    how.add_argument("--table", metavar="FILE.csv",
+                     help="speed profile as rows 't, speed' (s, rad/s) instead of --from/--to ramp")
+    p.add_argument("--excitation", default="unbalance", metavar=EXCITATIONS,
+                   help="unbalance (forward, n = +1), backward (n = -1) or ratio:N (default: unbalance)")
+    p.add_argument("--amplitude", type=finite_float, help="unbalance me (kg m, default 1e-4) or force (N, default 1)")
+    p.add_argument("--node", type=finite_float, metavar="AT",
+                   help="axial position (m) of the excitation (default: the first disc)")
+    p.add_argument("--dt", type=finite_float, help="time step (s; default: omega h = 0.03 at the top speed)")
+    p.add_argument("--engine", choices=ENGINES, default=ENGINES[0], help=f"simulator (default: {ENGINES[0]})")
+    p.add_argument("--out", metavar="FILE", help="write the response (.csv or .npz)")
+    p.set_defaults(run=run_runup)
+
+    p = sub.add_parser("verify", help="check the predicted critical speeds by run-ups in time")
+    add_rotor_args(p, modes=True)
+    p.set_defaults(modes=2)
+    p.add_argument("--ratios", type=finite_float, nargs="+", default=[1.0, -1.0], metavar="N",
+                   help="spin/whirl ratios to check (default: 1 -1)")
+    p.add_argument("--reference", choices=("same", "refined"), default="same",
+                   help="simulate the same matrices, or a consistent model refined 4x (default: same)")
+    p.add_argument("--tolerance", type=finite_float, default=0.5, metavar="PCT",
+                   help="allowed |error| in %% (default: 0.5)")
+    p.add_argument("--node", type=finite_float, metavar="AT", help="excitation position (m; default: per mode)")
+    p.add_argument("--engine", choices=ENGINES, default=ENGINES[0], help=f"simulator (default: {ENGINES[0]})")
+    p.set_defaults(run=run_verify)
+
+
+def parse_excitation(text: str, at: float, amplitude: float | None):
+    if text == "unbalance":
+        return Unbalance(at, 1e-4 if amplitude is None else amplitude)
+    amplitude = 1.0 if amplitude is None else amplitude
+    if text == "backward":
+        return BackwardForce(at, amplitude)
+    if text.startswith("ratio:"):
+        try:
+            ratio = float(text[6:])
+        except ValueError:
+            ratio = float("nan")
+        if not np.isfinite(ratio) or ratio == 0:
+            raise UsageError(f"--excitation {text}: N must be a non-zero number")
+        return RatioForce(at, amplitude, ratio)
+    raise UsageError(f"--excitation: unknown excitation {text!r}; choose {EXCITATIONS}")
+
+
+def _read_table(path: str) -> SpeedProfile:
+    try:
+        rows = np.loadtxt(path, delimiter=",", ndmin=2, comments="#")
+    except OSError as err:
+        raise UsageError(f"--table {path}: cannot read: {err.strerror or err}") from None
+    except ValueError as err:
+        raise UsageError(f"--table {path}: expected rows 't, speed' of numbers: {err}") from None
+    if rows.shape[1] != 2:
+        raise UsageError(f"--table {path}: expected 2 columns (t, speed), got {rows.shape[1]}")
+    try:
+        return SpeedProfile(rows[:, 0], rows[:, 1])
+    except ProfileError as err:
+        raise UsageError(f"--table {path}: {err}") from None
+
+
+def _profile(args) -> SpeedProfile:
+    if args.table:
+        return _read_table(args.table)
+    if args.start < 0 or args.stop < 0:
+        raise UsageError(f"--from/--to: spin speeds must be >= 0, got {min(args.start, args.stop)}")
+    if args.rate is None and args.duration is None:
+        raise UsageError("give --rate A or --duration T (or --table FILE)")
+    try:
+        return SpeedProfile.ramp(args.start, args.stop, rate=args.rate, duration=args.duration)
+    except ProfileError as err:
+        flag = "--rate" if args.rate is not None else "--duration"
+        raise UsageError(f"{flag}: {err}") from None
+
+
+def run_runup(args) -> int:
+    model = load_model(args)
+    profile = _profile(args)
+    top = float(profile.omega.max())
+    limit = speed_limit(model)
+    if top > limit:
+        raise UsageError(f"spin speed {top:g} rad/s is beyond the model's valid range (up to {limit:.4g} rad/s, "
+                         "a third of its highest natural frequency); refine the mesh")
+    rotor = model.rotor
+    if args.node is None and not rotor.discs:
+        raise UsageError("--node: the rotor has no disc; say where the excitation acts")
+    at = args.node if args.node is not None else rotor.discs[0].at
+    excitation = parse_excitation(args.excitation, at, args.amplitude)
+    node = rotor.node_at(at, item="--node")
+    if model.z_dof(node) is None:
+        raise UsageError(f"--node {at}: node {node} is pinned; choose a node that moves")
+    dt = args.dt if args.dt is not None else default_dt(model, top, excitation.ratio)
+    if dt <= 0:
+        raise UsageError(f"--dt must be > 0, got {dt}")
+    out = Path(args.out) if args.out else None
+    if out is not None and out.suffix not in (".csv", ".npz"):
+        raise UsageError(f"--out {out}: choose a .csv or .npz file")
+    if out is not None and not out.parent.is_dir():
+        raise UsageError(f"--out {out}: folder {out.parent} does not exist")
+    simulate = engine_function(args.engine)
+    start = time.perf_counter()
+    try:
+        with ProgressBar("run-up") as bar:
+            result = simulate(model, profile, [excitation], dt, progress=bar.update)
+    except TransientError as err:
+        raise UsageError(str(err)) from None
+    wall = time.perf_counter() - start
+    if out is not None:
+        write_response(result, out)
+    t_pk, w_pk, a_pk = result.peak(node)
+    summary = {"rotor": rotor.name, "scheme": model.scheme, "engine": args.engine,
+               "excitation": args.excitation, "node_at": float(model.node_positions[node]),
+               "duration": profile.duration, "dt": dt, "steps": len(result.t) - 1,
+               "peak_amplitude": a_pk, "peak_speed": w_pk, "peak_time": t_pk, "wall_time": wall,
+               "out": str(out) if out else None,
+               "nodes": [{"at": float(p), "peak_amplitude": float(result.amplitude(n).max()),
+                          "peak_speed": result.peak(n)[1]} for n, p in zip(result.nodes, result.positions)]}
+    if args.json:
+        print_json(summary)
+        return 0
+    print(f"{rotor.name} ({model.scheme}, {args.engine}): {args.excitation} at {summary['node_at']:g} m, "
+          f"{summary['steps']} steps of {dt:.3g} s in {wall:.2f} s")
+    print(f"  peak |z| = {a_pk:.4g} m at spin speed {w_pk:.2f} rad/s (t = {t_pk:.3f} s)")
+    if out is not None:
+        print(f"  response written to {out}")
+    return 0
+
+
+def run_verify(args) -> int:
+    # Only the command line imports verification (it imports rotorsim, never the reverse).
+    from verification import VerificationError, format_report, verify
+    from ..io import load_rotor
+
+    rotor = load_rotor(args.rotor)
+    if args.tolerance <= 0:
+        raise UsageError(f"--tolerance must be > 0, got {args.tolerance}")
+    if any(n == 0 for n in args.ratios):
+        raise UsageError("--ratios: 0 has no critical speed (it is the non-rotating case)")
+    try:
+        with ProgressBar("verify") as bar:
+            report = verify(rotor, args.scheme, args.modes, args.ratios, args.reference, args.tolerance,
+                            engine=engine_function(args.engine), engine_name=args.engine, node=args.node,
+                            progress=lambda label, done, total: bar.update(done, total, label))
+    except VerificationError as err:
+        raise UsageError(f"{args.rotor}: {err}") from None
+    if args.json:
+        print_json(report.to_dict())
+    else:
+        print(format_report(report))
+    sys.stdout.flush()
+    return 0 if report.passed else 1

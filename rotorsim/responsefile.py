@@ -1,0 +1,45 @@
+"""Run-up responses as files: CSV (one row per step) or NumPy .npz, written atomically.
+
+CSV columns: ``t`` (s), ``speed`` (rad/s), ``angle`` (rad), then ``x_<i>``,
+``y_<i>`` (m) for every observed node i, with a header line naming the
+rotor and the nodes' axial positions.  A file is complete or absent: it is
+written beside its target and renamed into place.
+"""
+from __future__ import annotations
+
+import os
+import tempfile
+from pathlib import Path
+
+import numpy as np
+
+from .transient import RunupResult
+
+
+def _atomic(path: Path, write) -> Path:
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
+    try:
+        with os.fdopen(fd, "wb") as fh:
+            write(fh)
+        os.replace(tmp, path)
+    except BaseException:
+        os.unlink(tmp)
+        raise
+    return path
+
+
+def write_response(result: RunupResult, path: str | Path) -> Path:
+    """Write ``result`` to ``path`` (.csv or .npz)."""
+    path = Path(path)
+    if path.suffix == ".npz":
+        return _atomic(path, lambda fh: np.savez(fh, t=result.t, speed=result.speed, angle=result.angle,
+                                                 nodes=result.nodes, positions=result.positions, z=result.z,
+                                                 rotor=result.rotor, scheme=result.scheme))
+    names = ["t", "speed", "angle"] + [f"{c}_{n}" for n in result.nodes for c in "xy"]
+    cols = [result.t, result.speed, result.angle]
+    for j in range(len(result.nodes)):
+        cols += [result.z[:, j].real, result.z[:, j].imag]
+    where = ", ".join(f"node {n} at {p:g} m" for n, p in zip(result.nodes, result.positions))
+    header = f"{result.rotor} ({result.scheme}); {where}\n" + ",".join(names)
+    return _atomic(path, lambda fh: np.savetxt(fh, np.column_stack(cols), delimiter=",", header=header,
+                                               fmt="%.10g"))

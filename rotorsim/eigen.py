@@ -94,8 +94,10 @@ class RatioSolver:
             raise ValueError(f"modes must be >= 1, got {modes}")
         modes = min(modes, self.model.n_dof)
         a = self.model.M - n * self.model.G
-        lam, vec = self._dense(a, modes) if self.dense else self._sparse(a, modes)
-        keep = lam > 0
+        lam, vec, scale = self._dense(a, modes) if self.dense else self._sparse(a, modes)
+        # lambda within roundoff of 0 is 0 (no whirl speed): M - nG is singular e.g. for lumped1
+        # with thin discs (Ip = 2 Id) at n = 1/2, whose computed zeros would be omega ~ 1e10..1e18.
+        keep = lam > self.model.n_dof * np.finfo(float).eps * scale
         lam, vec = lam[keep], vec[:, keep]
         order = np.argsort(-lam)
         return RatioWhirl(float(n), 1 / np.sqrt(lam[order]), _scaled(vec[:, order], self.model))
@@ -105,15 +107,16 @@ class RatioSolver:
         c = la.solve_triangular(self._chol, linv_a.T, lower=True)
         size = c.shape[0]
         lam, y = la.eigh((c + c.T) / 2, subset_by_index=[size - modes, size - 1])
-        return lam, la.solve_triangular(self._chol, y, lower=True, trans="T")
+        return lam, la.solve_triangular(self._chol, y, lower=True, trans="T"), la.norm(c)
 
     def _sparse(self, a, modes: int):
         size = self.model.n_dof
         if modes >= size - 1:
             raise ValueError(f"the sparse path needs modes < n_dof - 1 = {size - 1}; use dense=True")
         ncv = min(size, max(2 * modes + 1, modes + 20))
-        return sla.eigsh(a, k=modes, M=self.model.K, Minv=self._kinv, which="LA", ncv=ncv,
-                         v0=np.ones(size), tol=1e-12)
+        lam, vec = sla.eigsh(a, k=modes, M=self.model.K, Minv=self._kinv, which="LA", ncv=ncv,
+                             v0=np.ones(size), tol=1e-12)
+        return lam, vec, np.abs(lam).max()
 
 
 def whirl_speeds(model: Model, ratios, modes: int = 4) -> list[RatioWhirl]:

@@ -24,7 +24,7 @@ from typing import Any
 from .model import Damping, Disc, Material, Rotor, RotorInputError, Section, Support
 
 KEYS = {
-    "": {"name": False, "material": False, "section": True, "disc": False, "support": True, "damping": False},
+    "": {"name": False, "material": False, "section": True, "disc": False, "support": False, "damping": False},
     "material": {"E": True, "rho": True},
     "section": {"length": True, "elements": True, "diameter": False, "inner_diameter": False,
                 "side": False, "material": False},

@@ -1,0 +1,123 @@
+"""The numpy reference integrator against exact solutions and its own convergence order."""
+import numpy as np
+import pytest
+
+from rotorsim.assembly import assemble
+from rotorsim.excitation import BackwardForce, RatioForce, Unbalance
+from rotorsim.io import load_rotor
+from rotorsim.model import Damping
+from rotorsim.profiles import SpeedProfile
+from rotorsim.transient import TransientError, _Stepper, simulate
+
+CASE = "verification/cases/ganguly2016-ex2-m12.toml"
+
+
+@pytest.fixture(scope="module")
+def model():
+    # 5 % damping in mode 1 (alpha = 2 zeta w1) so the start-up transient dies within a second.
+    return assemble(load_rotor(CASE).with_damping(Damping(alpha=30.0, beta=0.0)))
+
+
+def _exact_steady(model, speed, exc, sign):
+    """Formulation, 'Steady state at constant Omega': (K - W^2 M +- (W^2 G + j W C)) Z = F."""
+    K, M, G, C = (a.toarray() for a in (model.K, model.M, model.G, model.C))
+    F = np.zeros(model.n_dof, complex)
+    F[model.z_dof(model.rotor.node_at(exc.at))] = exc.force(np.array([speed]), np.array([0.0]), np.array([0.0]))[0]
+    return np.linalg.solve(K - speed**2 * M + sign * (speed**2 * G + 1j * speed * C), F)
+
+
+@pytest.mark.parametrize("exc, sign", [(Unbalance(0.2, 1e-4), 1), (BackwardForce(0.2, 1.0), -1)])
+def test_steady_state_matches_exact_harmonic_solution(model, exc, sign):
+    """Exact reference: the steady harmonic response at constant speed (formulation.md), forward
+    (unbalance, z = Z e^{j phi}) and backward (z = Z e^{-j phi}), to 1e-4 relative."""
+    speed = 200.0
+    res = simulate(model, SpeedProfile.constant(speed, 1.5), [exc], dt=2e-5, observe=[4, 8])
+    Z = _exact_steady(model, speed, exc, sign)
+    for col, node in enumerate(res.nodes):
+        exact = Z[model.z_dof(node)] * np.exp(sign * 1j * res.angle[-5000:])
+        err = np.abs(res.z[-5000:, col] - exact).max() / abs(Z[model.z_dof(node)])
+        assert err < 1e-4, f"node {node}: relative error {err:.2e}"
+
+
+def _runup_tip(model, dt):
+    profile = SpeedProfile.ramp(250.0, 330.0, duration=0.2)
+    res = simulate(model, profile, [Unbalance(0.2, 1e-4)], dt=dt, observe=[4])
+    return res.t, res.z[:, 0]
+
+
+def test_newmark_converges_at_order_two(model):
+    """Convergence order: Newmark average acceleration is second order; the run-up error against a
+    run with a 16 times smaller step falls with a fitted log-log slope within 0.1 of 2."""
+    t_ref, z_ref = _runup_tip(model, 2.5e-6)
+    steps, errors = [], []
+    for dt in (4e-5, 2e-5, 1e-5):
+        t, z = _runup_tip(model, dt)
+        stride = int(round(dt / 2.5e-6))
+        errors.append(np.abs(z - z_ref[::stride]).max())
+        steps.append(dt)
+    rate = np.polyfit(np.log(steps), np.log(errors), 1)[0]
+    assert abs(rate - 2) < 0.1, f"observed order {rate:.3f}"
+
+
+def test_energy_balance_with_acceleration_term(model):
+    """Independent derivation: from the symmetric-spin-angle Lagrangian (transient.py docstring),
+    E = 1/2 v^H M v + 1/2 z^H K z obeys dE/dt = Re(v^H f) - v^H C v + 1/2 dOmega Im(z^H G v).
+    Newmark's trapezoidal rule satisfies its discrete form to roundoff; a wrong coefficient of the
+    dOmega/dt term (here its absence) breaks the balance."""
+    undamped = assemble(load_rotor(CASE))
+    h, rate = 1e-5, 2.0e4
+    stepper = _Stepper(undamped, h)
+    K, M, G = undamped.K, undamped.M, undamped.G
+    n = undamped.n_dof
+    # Start in forward whirl of mode 2 (z = Z, v = j w Z): the term's power keeps one sign.
+    from rotorsim.eigen import RatioSolver
+    speed = 300.0
+    whirl = RatioSolver(undamped).solve(speed / 1800.0, 2)
+    z = whirl.shapes[:, 1] * 1e-4 + 0j
+    v = 1j * whirl.speeds[1] * z
+    f = np.zeros(n, complex)
+    a = stepper.initial_accel(f, speed, rate, z, v)
+    energy = lambda z, v: 0.5 * np.real(v.conj() @ (M @ v) + z.conj() @ (K @ z))
+    work, e0 = 0.0, energy(z, v)
+    power = lambda z, v: 0.5 * rate * np.imag(z.conj() @ (G @ v))
+    for _ in range(2000):
+        p0 = power(z, v)
+        speed += rate * h
+        z1, v1, a = stepper.step(z, v, a, f, speed, rate)
+        work += h / 2 * (p0 + power(z1, v1))
+        z, v = z1, v1
+    assert abs(work) > 1e-2 * e0, "the test must exercise the acceleration term"
+    assert abs(energy(z, v) - e0 - work) < 1e-3 * abs(work)
+
+
+def test_acceleration_term_vanishes_at_constant_speed():
+    """At constant speed dOmega/dt = 0 everywhere in the run (profiles.py), so the
+    -(j/2) dOmega G term is absent; a run-up's rate is seen inside its ramp only."""
+    p = SpeedProfile.constant(300.0, 1.0)
+    t = np.linspace(0, 1, 11)
+    assert np.all(p.accel(t) == 0) and np.all(p.accel(t, left=True) == 0)
+    ramp = SpeedProfile(np.array([0.0, 1.0, 2.0]), np.array([100.0, 200.0, 200.0]))
+    assert ramp.accel(0.5) == 100.0 and ramp.accel(1.5) == 0.0
+
+
+def test_ratio_force_drives_its_crossing(model):
+    """Formulation: a force rotating at Omega/n excites the whirl speeds of ratio n; at constant
+    speed the response is harmonic at Omega/n (exact check: steady amplitude from
+    (K - w^2 M + n w^2 G + j w C) Z = F with w = Omega/n)."""
+    speed, n = 400.0, 2.0
+    exc = RatioForce(0.2, 1.0, n)
+    res = simulate(model, SpeedProfile.constant(speed, 1.5), [exc], dt=2e-5, observe=[4])
+    w = speed / n
+    K, M, G, C = (a.toarray() for a in (model.K, model.M, model.G, model.C))
+    F = np.zeros(model.n_dof, complex)
+    F[model.z_dof(4)] = 1.0
+    Z = np.linalg.solve(K - w * w * M + speed * w * G + 1j * w * C, F)[model.z_dof(4)]
+    exact = Z * np.exp(1j * res.angle[-5000:] / n)
+    assert np.abs(res.z[-5000:, 0] - exact).max() / abs(Z) < 1e-4
+
+
+def test_bad_step_and_pinned_excitation(model):
+    with pytest.raises(TransientError, match="dt must be > 0"):
+        simulate(model, SpeedProfile.constant(100.0, 1.0), [Unbalance(0.2, 1e-4)], dt=-1.0)
+    with pytest.raises(TransientError, match="pinned"):
+        simulate(model, SpeedProfile.constant(100.0, 0.01), [Unbalance(0.0, 1e-4)], dt=1e-4)

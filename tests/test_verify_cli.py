@@ -1,0 +1,99 @@
+"""`rotorsim verify` and `rotorsim runup` through the command line."""
+import json
+
+import pytest
+
+from rotorsim.cli import main
+
+DAMPED = "verification/cases/ganguly2016-ex2-damped.toml"
+UNDAMPED = "verification/cases/ganguly2016-ex2-m12.toml"
+
+
+def _run(capsys, *argv):
+    code = main(list(argv))
+    out, err = capsys.readouterr()
+    return code, out, err
+
+
+@pytest.mark.parametrize("scheme", ["consistent", "lumped1", "lumped2"])
+def test_verify_example2_modes_1_2(capsys, scheme):
+    """Independent method: run-ups in time (numpy reference) against the fixed-ratio eigen
+    prediction, forward and backward, modes 1-2 of Example 2; every error below 0.2 %."""
+    code, out, err = _run(capsys, "verify", DAMPED, "--scheme", scheme, "--modes", "2", "--json",
+                          "--engine", "python")
+    doc = json.loads(out)
+    assert code == 0 and doc["pass"] is True
+    assert doc["tolerance_pct"] == 0.5 and doc["reference"] == "same" and doc["scheme"] == scheme
+    assert [(c["mode"], c["ratio"], c["direction"]) for c in doc["checks"]] == [
+        (1, 1.0, "forward"), (2, 1.0, "forward"), (1, -1.0, "backward"), (2, -1.0, "backward")]
+    for c in doc["checks"]:
+        assert abs(c["error_pct"]) < 0.2, c
+        assert c["observed"] == pytest.approx((c["observed_up"] + c["observed_down"]) / 2)
+        assert c["observed_up"] > c["predicted"] > c["observed_down"]
+
+
+def test_verify_ratios_plus_minus_two(capsys):
+    """The ratio force F0 e^{j phi/n} excites the whirl speeds of ratio n (formulation.md): mode 1 at
+    n = +2 and -2 agrees with the eigen prediction to 0.2 %."""
+    code, out, _ = _run(capsys, "verify", DAMPED, "--modes", "1", "--ratios", "2", "-2", "--json",
+                        "--engine", "python")
+    doc = json.loads(out)
+    assert code == 0
+    for c in doc["checks"]:
+        assert abs(c["error_pct"]) < 0.2, c
+
+
+def test_verify_fails_with_exit_1_when_out_of_tolerance(capsys):
+    """A coarse lumped2 prediction checked against the refined consistent model misses mode 2
+    forward by more than a tight tolerance: exit status 1 and a failing check."""
+    code, out, _ = _run(capsys, "verify", DAMPED, "--scheme", "lumped2", "--modes", "1", "--ratios", "1",
+                        "--reference", "refined", "--tolerance", "0.01", "--json", "--engine", "python")
+    doc = json.loads(out)
+    assert code == 1 and doc["pass"] is False and doc["checks"][0]["pass"] is False
+
+
+def test_verify_undamped_rotor_asks_for_damping(capsys):
+    code, out, err = _run(capsys, "verify", UNDAMPED, "--engine", "python")
+    assert code == 2 and out == ""
+    assert err.count("\n") == 1 and "no damping" in err and "[damping]" in err
+
+
+@pytest.mark.parametrize("argv, message", [
+    (["--from", "250", "--to", "350", "--rate", "-20"], "rate must be > 0"),
+    (["--from", "250", "--to", "1e9", "--rate", "20"], "beyond the model's valid range"),
+    (["--from", "-5", "--to", "350", "--rate", "20"], "must be >= 0"),
+    (["--from", "250", "--to", "350", "--rate", "20", "--excitation", "sideways"], "unknown excitation"),
+    (["--from", "250", "--to", "350", "--rate", "20", "--excitation", "ratio:0"], "non-zero"),
+    (["--from", "250", "--to", "350", "--rate", "20", "--node", "0.23"], "not on a node"),
+    (["--from", "250", "--to", "350", "--rate", "20", "--node", "0.9"], "outside the shaft"),
+    (["--from", "250", "--to", "350", "--rate", "20", "--node", "0.6"], "pinned"),
+    (["--from", "250", "--to", "350"], "--rate A or --duration T"),
+    (["--from", "250", "--to", "350", "--rate", "20", "--out", "/nonexistent/r.csv"], "does not exist"),
+])
+def test_runup_bad_input(capsys, argv, message):
+    code, out, err = _run(capsys, "runup", DAMPED, *argv)
+    assert code == 2 and out == ""
+    assert err.startswith("rotorsim: error:") and err.count("\n") == 1 and message in err, err
+    assert "Traceback" not in err
+
+
+def test_runup_json_and_response_file(capsys, tmp_path):
+    """The CSV holds t, speed, angle and x/y per observed node; the JSON peak is the file's
+    peak (an independent read of the written data)."""
+    import numpy as np
+    out_file = tmp_path / "r.csv"
+    code, out, _ = _run(capsys, "runup", DAMPED, "--from", "280", "--to", "340", "--rate", "40",
+                        "--out", str(out_file), "--json", "--engine", "python")
+    doc = json.loads(out)
+    data = np.loadtxt(out_file, delimiter=",")
+    amp = np.hypot(data[:, 3], data[:, 4])
+    assert code == 0 and data.shape[1] == 5
+    assert doc["peak_speed"] == pytest.approx(data[amp.argmax(), 1], rel=1e-9)
+    assert doc["peak_amplitude"] == pytest.approx(amp.max(), rel=1e-8)
+    assert 309.3 < doc["peak_speed"] < 320.0   # a run-up peak lags the critical speed 309.3 rad/s
+
+
+def test_constant_speed_run(capsys):
+    code, out, _ = _run(capsys, "runup", DAMPED, "--from", "200", "--to", "200", "--duration", "0.2",
+                        "--json", "--engine", "python")
+    assert code == 0 and json.loads(out)["duration"] == pytest.approx(0.2)

@@ -14,7 +14,7 @@ Examples
 ...     sections=(Section(length=0.6, elements=6, material=steel, diameter=0.015),),
 ...     supports=(Support(at=0.0), Support(at=0.6)),
 ... )
->>> rotor.n_nodes, round(rotor.node_positions[1], 3)
+>>> rotor.n_nodes, round(float(rotor.node_positions[1]), 3)
 (7, 0.1)
 """
 from __future__ import annotations

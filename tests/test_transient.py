@@ -121,3 +121,14 @@ def test_bad_step_and_pinned_excitation(model):
         simulate(model, SpeedProfile.constant(100.0, 1.0), [Unbalance(0.2, 1e-4)], dt=-1.0)
     with pytest.raises(TransientError, match="pinned"):
         simulate(model, SpeedProfile.constant(100.0, 0.01), [Unbalance(0.0, 1e-4)], dt=1e-4)
+
+
+def test_several_excitations_superpose(model):
+    """Linearity (an exact property of the equation of motion): a run with an unbalance and a
+    backward force at once equals the sum of the two runs, to roundoff."""
+    profile = SpeedProfile.ramp(200.0, 260.0, duration=0.05)
+    a, b = Unbalance(0.2, 1e-4, phase=0.3), BackwardForce(0.35, 0.5)
+    both = simulate(model, profile, [a, b], dt=5e-5, observe=[4, 7])
+    sum_ = simulate(model, profile, [a], dt=5e-5, observe=[4, 7]).z + simulate(model, profile, [b], dt=5e-5,
+                                                                                 observe=[4, 7]).z
+    assert np.abs(both.z - sum_).max() < 1e-12 * np.abs(sum_).max()

@@ -1,0 +1,202 @@
+"""Bad rotor input through the command line (rotorsim.io, rotorsim.model, rotorsim.cli).
+
+Reference: issue 2, item 2 -- bad input gets one line on stderr naming the
+file, the item and the key (``rotor.toml: section 2: diameter must be > 0,
+got -0.01``), unknown keys get the closest valid name, an ``at`` off the nodes
+names the two nearest nodes, a rotor left free to move rigidly is "not
+supported: rigid-body motion"; exit status 2, no traceback, nothing else written.
+"""
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from rotorsim.cli import main
+
+# Example 2 with 2 + 2 elements: nodes at 0, 0.1, 0.2, 0.4, 0.6 m.
+GOOD = """\
+name = "example 2, 4 elements"
+[material]
+E = 2.0e11
+rho = 7810.0
+[[section]]
+length = 0.2
+elements = 2
+diameter = 0.015
+[[section]]
+length = 0.4
+elements = 2
+diameter = 0.015
+[[disc]]
+at = 0.2
+mass = 1.0
+Id = 0.005
+Ip = 0.01
+[[support]]
+at = 0.0
+type = "pinned"
+[[support]]
+at = 0.6
+type = "pinned"
+"""
+SECOND_SPAN = "length = 0.4\nelements = 2\ndiameter = 0.015"
+RIGHT_SUPPORT = 'at = 0.6\ntype = "pinned"'
+
+
+def edited(old: str, new: str) -> str:
+    assert old in GOOD
+    return GOOD.replace(old, new, 1)
+
+
+def without_supports() -> str:
+    return GOOD[:GOOD.index("[[support]]")]
+
+
+# (rotor file text, the exact message after "rotorsim: error: rotor.toml: ")
+CASES = {
+    "value": (edited(SECOND_SPAN, "length = 0.4\nelements = 2\ndiameter = -0.01"),
+              "section 2: diameter must be > 0, got -0.01"),
+    "unknown key": (edited("diameter = 0.015", "diamter = 0.015"),
+                    "section 1: unknown key 'diamter' (did you mean 'diameter'?)"),
+    "unknown table": (edited("[material]", "[materials]"), "unknown key 'materials' (did you mean 'material'?)"),
+    "unknown disc key": (edited("mass = 1.0", "mas = 1.0"), "disc 1: unknown key 'mas' (did you mean 'mass'?)"),
+    "unknown support key": (edited('type = "pinned"', 'typ = "pinned"'),
+                            "support 1: unknown key 'typ' (did you mean 'type'?)"),
+    "unknown damping key": (GOOD + "[damping]\nalfa = 0.1\n", "damping: unknown key 'alfa' (did you mean 'alpha'?)"),
+    "disc off node": (edited("at = 0.2", "at = 0.25"),
+                      "disc 1: at = 0.25 is not on a node; nearest nodes are at 0.2 m (node 2) and 0.4 m (node 3)"),
+    "support off node": (edited(RIGHT_SUPPORT, 'at = 0.55\ntype = "pinned"'),
+                         "support 2: at = 0.55 is not on a node; nearest nodes are at 0.4 m (node 3) "
+                         "and 0.6 m (node 4)"),
+    "disc off shaft": (edited("at = 0.2", "at = 0.7"), "disc 1: at = 0.7 is outside the shaft [0, 0.6] m"),
+    "no supports": (without_supports(),
+                    "not supported: rigid-body motion (no supports; a rotor needs lateral restraint "
+                    "at two or more points)"),
+    "one pinned point": (edited(RIGHT_SUPPORT, 'at = 0.0\ntype = "pinned"'),
+                         "not supported: rigid-body motion (one support point alone; a rotor needs lateral "
+                         "restraint at two or more points)"),
+    "one pinned support": (without_supports() + '[[support]]\nat = 0.2\ntype = "pinned"\n',
+                           "not supported: rigid-body motion (one support point alone; a rotor needs lateral "
+                           "restraint at two or more points)"),
+    "spring without stiffness": (edited(RIGHT_SUPPORT, 'at = 0.6\ntype = "spring"\nk = 0.0\nc = 5.0'),
+                                 "not supported: rigid-body motion (one support point alone; a rotor needs "
+                                 "lateral restraint at two or more points)"),
+    "missing key": (edited("length = 0.2\n", ""), "section 1: missing key 'length'"),
+    "not an integer": (edited("elements = 2", "elements = 2.5"), "section 1: elements must be an integer, got 2.5"),
+    "not a number": (edited("mass = 1.0", 'mass = "heavy"'), "disc 1: mass must be a number, got 'heavy'"),
+    "zero elements": (edited("elements = 2", "elements = 0"), "section 1: elements must be an integer >= 1, got 0"),
+    "negative mass": (edited("mass = 1.0", "mass = -1.0"), "disc 1: mass must be >= 0, got -1.0"),
+    "support type": (edited('type = "pinned"', 'type = "fixed"'),
+                     "support 1: type must be one of pinned, spring, got 'fixed'"),
+    "hollow too thin": (edited("diameter = 0.015", "diameter = 0.015\ninner_diameter = 0.02"),
+                        "section 1: inner_diameter must be < diameter = 0.015, got 0.02"),
+    "round and square": (edited("diameter = 0.015", "diameter = 0.015\nside = 0.015"),
+                         "section 1: give either diameter (round) or side (square), not both or neither"),
+    "material value": (edited("E = 2.0e11", "E = 0.0"), "material: E must be > 0, got 0.0"),
+    "section material": (edited("diameter = 0.015", "diameter = 0.015\nmaterial = { E = -1.0, rho = 7810.0 }"),
+                         "section 1: material: E must be > 0, got -1.0"),
+    "spring k on pinned": (edited(RIGHT_SUPPORT, RIGHT_SUPPORT + "\nk = 1e6"),
+                           "support 2: k and c apply to spring supports, not to pinned ones"),
+}
+
+
+def run(capsys, argv):
+    status = main(argv)
+    out, err = capsys.readouterr()
+    return status, out, err
+
+
+def assert_one_line_error(status, out, err, expected):
+    assert status == 2
+    assert out == ""
+    assert err.count("\n") == 1 and err.endswith("\n"), f"expected one line on stderr, got {err!r}"
+    assert "Traceback" not in err
+    assert err == f"rotorsim: error: {expected}\n"
+
+
+@pytest.mark.parametrize("command", ["whirl", "critical", "campbell"])
+@pytest.mark.parametrize("case", sorted(CASES))
+def test_bad_rotor_file(case, command, capsys, tmp_path, monkeypatch):
+    """Issue 2 item 2: one line naming file, item and key; status 2; nothing on stdout; nothing written."""
+    monkeypatch.chdir(tmp_path)
+    text, message = CASES[case]
+    Path("rotor.toml").write_text(text)
+    assert_one_line_error(*run(capsys, [command, "rotor.toml", "--json"]), f"rotor.toml: {message}")
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["rotor.toml"]
+
+
+def test_good_file_is_accepted(capsys, tmp_path, monkeypatch):
+    """The base file of the cases above is valid (so each case fails only for its own edit)."""
+    monkeypatch.chdir(tmp_path)
+    Path("rotor.toml").write_text(GOOD)
+    status, out, err = run(capsys, ["critical", "rotor.toml"])
+    assert status == 0 and err == "" and "309.4" in out  # Table 2, consistent, 4 elements, n = +1: 309.3
+
+
+def test_invalid_toml(capsys, tmp_path, monkeypatch):
+    """Issue 2 item 2: a file that is not TOML is one line naming the file and the place."""
+    monkeypatch.chdir(tmp_path)
+    Path("rotor.toml").write_text(GOOD.replace("E = 2.0e11", "E = = 2.0e11"))
+    status, out, err = run(capsys, ["whirl", "rotor.toml"])
+    assert_one_line_error(status, out, err, err[len("rotorsim: error: "):-1])
+    assert err.startswith("rotorsim: error: rotor.toml: invalid TOML: ") and "line 3" in err  # E is on line 3
+
+
+def test_not_utf8(capsys, tmp_path, monkeypatch):
+    """A binary file is reported as invalid TOML, not a UnicodeDecodeError traceback."""
+    monkeypatch.chdir(tmp_path)
+    Path("rotor.toml").write_bytes(b"\xff\xfe\x00name")
+    status, out, err = run(capsys, ["whirl", "rotor.toml"])
+    assert status == 2 and out == "" and err.startswith("rotorsim: error: rotor.toml: invalid TOML: ")
+    assert err.count("\n") == 1
+
+
+def test_missing_file(capsys, tmp_path, monkeypatch):
+    """Issue 2 item 2: a missing file is one line naming it, status 2."""
+    monkeypatch.chdir(tmp_path)
+    assert_one_line_error(*run(capsys, ["critical", "nowhere.toml"]),
+                          "nowhere.toml: cannot read: No such file or directory")
+
+
+@pytest.mark.parametrize("command", ["whirl", "critical", "campbell"])
+def test_too_many_modes(command, capsys, tmp_path, monkeypatch):
+    """--modes beyond the model's size (8 DOF for 4 elements) is one line naming the limit."""
+    monkeypatch.chdir(tmp_path)
+    Path("rotor.toml").write_text(GOOD)
+    assert_one_line_error(*run(capsys, [command, "rotor.toml", "--modes", "8"]),
+                          "--modes 8: the model of rotor.toml has only 8 DOF; ask for at most 7")
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["rotor.toml"]
+
+
+def test_campbell_into_missing_folder_writes_nothing(capsys, tmp_path, monkeypatch):
+    """Issue 2 item 2: 'nothing else is written' -- no figure, no partial file, nothing on stdout."""
+    monkeypatch.chdir(tmp_path)
+    Path("rotor.toml").write_text(GOOD)
+    assert_one_line_error(*run(capsys, ["campbell", "rotor.toml", "--out", "missing/fig.png", "--json"]),
+                          "--out missing/fig.png: folder missing does not exist")
+    assert sorted(p.name for p in tmp_path.rglob("*")) == ["rotor.toml"]
+
+
+@pytest.mark.parametrize("argv, message", [
+    (["whirl", "rotor.toml", "--scheme", "lumped3"],
+     "argument --scheme: invalid choice: 'lumped3' (choose from 'consistent', 'lumped1', 'lumped2')"),
+    (["whirl", "rotor.toml", "--speed", "-5"], "--speed: spin speeds must be >= 0, got -5.0"),
+    (["campbell", "rotor.toml", "--max-speed", "0"], "--max-speed must be > 0, got 0.0"),
+])
+def test_bad_arguments(argv, message, capsys, tmp_path, monkeypatch):
+    """Usage errors are one line too, status 2, no usage dump."""
+    monkeypatch.chdir(tmp_path)
+    Path("rotor.toml").write_text(GOOD)
+    assert_one_line_error(*run(capsys, argv), message)
+
+
+def test_installed_command_line(tmp_path):
+    """Through a real process (python -m rotorsim.cli): status 2, one stderr line, no traceback."""
+    text, message = CASES["value"]
+    (tmp_path / "rotor.toml").write_text(text)
+    done = subprocess.run([sys.executable, "-m", "rotorsim.cli", "whirl", "rotor.toml", "--json"],
+                          cwd=tmp_path, capture_output=True, text=True, timeout=60)
+    assert done.returncode == 2
+    assert done.stdout == ""
+    assert done.stderr == f"rotorsim: error: rotor.toml: {message}\n"

@@ -1,0 +1,65 @@
+/* model.h: the rotor model behind the FMI layer: variables by value reference,
+ * one co-simulation step, and its state as a flat blob.  Knows nothing of FMI
+ * call order; every function that can fail returns 0 or -1 with a message. */
+#ifndef ROTORSIM_MODEL_H
+#define ROTORSIM_MODEL_H
+
+#include <stddef.h>
+
+/* Value references (mirrored in rotorsim/fmu/variables.py; a test checks it). */
+#define VR_SPEED 0
+#define VR_ANGLE 1
+#define VR_INTERNAL_STEP 2
+#define VR_UNBALANCE_ME 3
+#define VR_UNBALANCE_PHASE 4
+#define VR_BACKWARD_AMPLITUDE 5
+#define VR_BACKWARD_PHASE 6
+#define VR_RATIO_AMPLITUDE 7
+#define VR_RATIO_N 8
+#define VR_RATIO_PHASE 9
+#define VR_DAMPING_ALPHA 10
+#define VR_DAMPING_BETA 11
+#define VR_LAST_SCALAR_REAL 11
+#define VR_UNBALANCE_NODE 12
+#define VR_BACKWARD_NODE 13
+#define VR_RATIO_NODE 14
+/* Outputs of observed node k: x at VR_OUTPUTS + 3k, y at + 1, amplitude at + 2. */
+#define VR_OUTPUTS 100
+
+/* An fmi2DoStep may take at most this many internal steps. */
+#define MAX_INTERNAL_STEPS 10000000.0
+
+typedef struct Model Model;
+
+int model_new(const char *resource_path, Model **out, char *msg, size_t len);
+void model_free(Model *m);
+const char *model_guid(const Model *m);
+/* Parameters back to their defaults, the rotor at rest, t = 0, speed and angle 0. */
+void model_reset(Model *m);
+
+/* Variables.  Setting checks the value first and changes nothing on failure;
+ * parameters are accepted only while `parameters_settable`. */
+int model_get_real(const Model *m, unsigned vr, double *value, char *msg, size_t len);
+int model_check_real(const Model *m, unsigned vr, double value, int parameters_settable, char *msg, size_t len);
+void model_set_real(Model *m, unsigned vr, double value);
+int model_get_integer(const Model *m, unsigned vr, int *value, char *msg, size_t len);
+int model_check_integer(const Model *m, unsigned vr, int value, int parameters_settable, char *msg, size_t len);
+void model_set_integer(Model *m, unsigned vr, int value);
+/* d^order speed/dt^order: only order 1 of the speed input. */
+int model_check_input_derivative(const Model *m, unsigned vr, int order, double value, char *msg, size_t len);
+void model_set_input_derivative(Model *m, unsigned vr, double value);
+
+double model_time(const Model *m);
+void model_set_time(Model *m, double t);
+/* Advance from t_c (the caller checked it is model_time(m) within roundoff)
+ * to t_c + H in ceil(H / internal_step) equal internal steps, the input speed
+ * following speed + speed' (t - t_c); afterwards the time is t_c + H. */
+int model_do_step(Model *m, double tc, double H, char *msg, size_t len);
+
+/* The state as a flat blob (parameters, time, inputs, angle, z, v, a). */
+size_t model_state_size(const Model *m);
+void model_state_save(const Model *m, void *blob);
+int model_state_check(const Model *m, const void *blob, char *msg, size_t len);
+void model_state_restore(Model *m, const void *blob);
+
+#endif

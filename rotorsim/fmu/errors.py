@@ -1,0 +1,41 @@
+"""Exceptions of the FMU export and co-simulation (each subclasses a built-in)."""
+from __future__ import annotations
+
+from ..transient import TransientError
+
+_LABELS = ("fmi2OK", "fmi2Warning", "fmi2Discard", "fmi2Error", "fmi2Fatal", "fmi2Pending")
+
+
+class FMUBuildError(RuntimeError):
+    """The FMU cannot be built: no C compiler, a failed compilation, an unwritable path."""
+
+
+class FMUInputError(TransientError):
+    """A run or an export the FMU cannot represent as asked (names the argument and the value).
+
+    A :class:`~rotorsim.transient.TransientError`, so callers that switch engines
+    catch the same errors from both."""
+
+
+class ResourceError(ValueError):
+    """Bytes that are not a valid rotorsim FMU resource (names the field and the value)."""
+
+
+class FMUCallError(RuntimeError):
+    """An FMI call that did not return fmi2OK.
+
+    Attributes
+    ----------
+    function : the FMI function, e.g. ``"fmi2DoStep"``.
+    status : the fmi2Status it returned (3 = fmi2Error); ``fmi2Instantiate``
+        reports 3 when it returned NULL.
+    messages : what the FMU sent to the logger during the call.
+    """
+
+    def __init__(self, function: str, status: int, messages: list[str] | tuple[str, ...] = ()):
+        self.function = function
+        self.status = int(status)
+        self.messages = tuple(messages)
+        label = _LABELS[self.status] if 0 <= self.status < len(_LABELS) else "an illegal status"
+        detail = ": " + " | ".join(self.messages) if self.messages else ""
+        super().__init__(f"{function} returned {label} ({self.status}){detail}")

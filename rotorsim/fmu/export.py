@@ -1,0 +1,163 @@
+"""Build a rotor's FMI 2.0 co-simulation FMU: modelDescription.xml, resources/rotor.bin,
+sources/ and binaries/<platform>/<modelIdentifier><ext>, zipped.
+
+The C sources (``c/``) do not depend on the model, so the shared library is
+compiled once per process and compiler (with the system C compiler, ``$CC``,
+``cc`` or ``gcc``) and reused; the model travels in the resource file.
+
+Examples
+--------
+>>> from rotorsim.model import Material, Rotor, Section, Support, Disc
+>>> from rotorsim.assembly import assemble
+>>> from rotorsim.excitation import Unbalance
+>>> import tempfile, zipfile, pathlib
+>>> rotor = Rotor("shaft", (Section(0.6, 6, Material(2e11, 7810.0), diameter=0.015),),
+...               supports=(Support(0.0), Support(0.6)), discs=(Disc(0.2, 1.0, 0.005, 0.01),))
+>>> with tempfile.TemporaryDirectory() as tmp:
+...     path = build_fmu(assemble(rotor), pathlib.Path(tmp) / "shaft.fmu", [Unbalance(0.2, 1e-4)])
+...     names = zipfile.ZipFile(path).namelist()
+>>> "modelDescription.xml" in names, "resources/rotor.bin" in names, "sources/model.c" in names
+(True, True, True)
+"""
+from __future__ import annotations
+
+import hashlib
+import logging
+import os
+import re
+import shutil
+import subprocess
+import tempfile
+import zipfile
+from importlib.metadata import PackageNotFoundError, version
+from pathlib import Path
+
+from ..assembly import Model
+from . import model_description, resource
+from .errors import FMUBuildError, FMUInputError
+from .parameters import FMUParameters, default_internal_step
+from .variables import variables
+
+log = logging.getLogger(__name__)
+
+C_DIR = Path(__file__).parent / "c"
+SOURCES = ("fmi2_api.c", "model.c", "band.c", "resource.c")
+HEADERS = ("model.h", "band.h", "resource.h", "fmi2Functions.h", "fmi2FunctionTypes.h", "fmi2TypesPlatform.h")
+CFLAGS = ("-std=c99", "-O2", "-Wall", "-Wextra", "-Werror", "-fPIC", "-shared", "-fvisibility=hidden",
+          "-ffp-contract=off")
+_compiled: dict[str, bytes] = {}
+
+
+def find_compiler() -> str:
+    """The system C compiler: ``$CC`` if set, else ``cc``, else ``gcc``."""
+    for name in (os.environ.get("CC"), "cc", "gcc"):
+        if name and (found := shutil.which(name)):
+            return found
+    raise FMUBuildError("no C compiler found (looked for $CC, cc and gcc): the FMU's C sources are compiled "
+                        "at export time; install one, e.g. `apt-get install gcc`")
+
+
+def platform() -> tuple[str, str]:
+    """FMI platform folder and shared-library extension of this machine (as fmpy names them)."""
+    import fmpy
+
+    return fmpy.platform, fmpy.sharedLibraryExtension
+
+
+def compile_binary(compiler: str | None = None) -> bytes:
+    """The FMU's shared library, compiled from ``c/`` (cached per compiler and source content)."""
+    compiler = compiler or find_compiler()
+    digest = hashlib.sha256(compiler.encode())
+    for name in SOURCES + HEADERS:
+        digest.update((C_DIR / name).read_bytes())
+    key = digest.hexdigest()
+    if key not in _compiled:
+        _compiled[key] = _compile(compiler)
+    return _compiled[key]
+
+
+def _compile(compiler: str) -> bytes:
+    with tempfile.TemporaryDirectory(prefix="rotorsim-cc-") as tmp:
+        out = Path(tmp) / "fmu.so"
+        cmd = [compiler, *CFLAGS, *(str(C_DIR / s) for s in SOURCES), "-o", str(out), "-lm"]
+        log.debug("compiling the FMU: %s", " ".join(cmd))
+        done = subprocess.run(cmd, capture_output=True, text=True)
+        if done.returncode != 0:
+            raise FMUBuildError(f"compiling the FMU failed ({' '.join(cmd)}):\n{done.stderr.strip()}")
+        return out.read_bytes()
+
+
+def model_identifier(path: Path) -> str:
+    """A C identifier from the FMU's file name ("my rotor.fmu" -> "my_rotor")."""
+    ident = re.sub(r"\W", "_", path.stem, flags=re.ASCII) or "rotor"
+    return ident if not ident[0].isdigit() else "_" + ident
+
+
+def default_nodes(model: Model, excitations) -> list[int]:
+    """The disc nodes and the excitation nodes (the observed nodes when none are given)."""
+    rotor = model.rotor
+    return sorted({rotor.node_at(d.at) for d in rotor.discs} | {rotor.node_at(e.at) for e in excitations})
+
+
+def _labels(model: Model, nodes, excitations) -> list[str]:
+    rotor = model.rotor
+    discs = {rotor.node_at(d.at) for d in rotor.discs}
+    forces = {rotor.node_at(e.at) for e in excitations}
+    return [", ".join(w for w, s in (("disc", discs), ("excitation", forces)) if n in s) for n in nodes]
+
+
+def _package_version() -> str:
+    try:
+        return version("rotorsim")
+    except PackageNotFoundError:
+        return "unknown"
+
+
+def build_fmu(model: Model, path, excitations, observe=None, internal_step: float | None = None) -> Path:
+    """Write the FMU of ``model`` to ``path`` (atomically) and return the path.
+
+    Parameters
+    ----------
+    excitations : the forces, at most one of each kind; they set the parameters' defaults.
+    observe : nodes with outputs x_i, y_i, amplitude_i (default: disc and excitation nodes).
+    internal_step : the default internal step (s); by default ``default_internal_step(model)``.
+    """
+    path = Path(path)
+    step = default_internal_step(model) if internal_step is None else internal_step
+    params = FMUParameters.of(model, excitations, step)
+    nodes = sorted({int(i) for i in observe}) if observe is not None else default_nodes(model, excitations)
+    if any(not 0 <= i < model.rotor.n_nodes for i in nodes):
+        raise FMUInputError(f"observe: nodes must be in [0, {model.rotor.n_nodes}), got {nodes}")
+    data = resource.pack(model, params, nodes)
+    guid = resource.unpack(data).guid
+    ident = model_identifier(path)
+    xml = model_description.render(
+        variables(nodes, model.node_positions[nodes], _labels(model, nodes, excitations)), params, guid=guid,
+        model_name=model.rotor.name, identifier=ident, sources=list(SOURCES), version=_package_version(),
+        description=f"{model.rotor.name}: {model.rotor.n_elements} elements ({model.scheme}), "
+                    f"{model.n_dof} complex DOF, run-up response in complex coordinates")
+    plat, ext = platform()
+    files = {"modelDescription.xml": xml, "resources/rotor.bin": data,
+             f"binaries/{plat}/{ident}{ext}": compile_binary()}
+    files |= {f"sources/{name}": (C_DIR / name).read_bytes() for name in SOURCES + HEADERS}
+    _write_atomically(path, files)
+    return path
+
+
+def _write_atomically(path: Path, files: dict[str, bytes]) -> None:
+    try:
+        fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
+    except OSError as e:
+        raise FMUBuildError(f"cannot write the FMU to {path}: {e}") from e
+    try:
+        with os.fdopen(fd, "wb") as f:
+            with zipfile.ZipFile(f, "w", compression=zipfile.ZIP_DEFLATED) as zf:
+                for name, content in files.items():
+                    zf.writestr(name, content)
+            f.flush()
+            os.fsync(f.fileno())
+        os.chmod(tmp, 0o644)
+        os.replace(tmp, path)
+    except BaseException:
+        Path(tmp).unlink(missing_ok=True)
+        raise

@@ -1,0 +1,87 @@
+"""modelDescription.xml of a rotorsim FMU (FMI 2.0, co-simulation)."""
+from __future__ import annotations
+
+import xml.etree.ElementTree as ET
+from datetime import datetime, timezone
+
+from .parameters import FMUParameters
+from .variables import Variable
+
+#: Units in SI base units (rad counts as a base unit, as FMI 2.0 allows).
+UNITS = {
+    "rad/s": {"rad": "1", "s": "-1"},
+    "rad": {"rad": "1"},
+    "s": {"s": "1"},
+    "1/s": {"s": "-1"},
+    "m": {"m": "1"},
+    "N": {"kg": "1", "m": "1", "s": "-2"},
+    "kg.m": {"kg": "1", "m": "1"},
+}
+
+LOG_CATEGORIES = {
+    "logStatusError": "why a call returned fmi2Error (always sent)",
+    "logStatusDiscard": "why a call returned fmi2Discard (always sent)",
+    "logCalls": "every successful call (when debug logging is on)",
+}
+
+
+def _real(value: float) -> str:
+    return repr(float(value))
+
+
+def render(variables: list[Variable], params: FMUParameters, *, guid: str, model_name: str,
+           identifier: str, description: str, sources: list[str], version: str) -> bytes:
+    """The XML document, UTF-8 encoded."""
+    root = ET.Element("fmiModelDescription", {
+        "fmiVersion": "2.0", "modelName": model_name, "guid": guid, "description": description,
+        "generationTool": f"rotorsim {version}",
+        "generationDateAndTime": datetime.now(timezone.utc).strftime("%Y-%m-%dT%H:%M:%SZ"),
+        "variableNamingConvention": "flat", "numberOfEventIndicators": "0"})
+    cs = ET.SubElement(root, "CoSimulation", {
+        "modelIdentifier": identifier, "needsExecutionTool": "false",
+        "canHandleVariableCommunicationStepSize": "true", "canInterpolateInputs": "true",
+        "maxOutputDerivativeOrder": "0", "canRunAsynchronuously": "false",
+        "canBeInstantiatedOnlyOncePerProcess": "false", "canNotUseMemoryManagementFunctions": "true",
+        "canGetAndSetFMUstate": "true", "canSerializeFMUstate": "true",
+        "providesDirectionalDerivative": "false"})
+    files = ET.SubElement(cs, "SourceFiles")
+    for name in sources:
+        ET.SubElement(files, "File", {"name": name})
+    units = ET.SubElement(root, "UnitDefinitions")
+    for name, base in UNITS.items():
+        ET.SubElement(ET.SubElement(units, "Unit", {"name": name}), "BaseUnit", base)
+    cats = ET.SubElement(root, "LogCategories")
+    for name, text in LOG_CATEGORIES.items():
+        ET.SubElement(cats, "Category", {"name": name, "description": text})
+    ET.SubElement(root, "DefaultExperiment", {"startTime": "0.0", "stepSize": _real(params.internal_step)})
+    _variables(ET.SubElement(root, "ModelVariables"), variables, params)
+    _structure(ET.SubElement(root, "ModelStructure"), variables)
+    ET.indent(root)
+    return b'<?xml version="1.0" encoding="UTF-8"?>\n' + ET.tostring(root, encoding="utf-8") + b"\n"
+
+
+def _variables(parent: ET.Element, variables: list[Variable], params: FMUParameters) -> None:
+    values = params.as_dict()
+    for var in variables:
+        attrs = {"name": var.name, "valueReference": str(var.vr), "description": var.description,
+                 "causality": var.causality, "variability": var.variability}
+        if var.causality == "parameter":
+            attrs["initial"] = "exact"
+        sv = ET.SubElement(parent, "ScalarVariable", attrs)
+        body = {}
+        if var.unit:
+            body["unit"] = var.unit
+        if var.causality == "input":
+            body["start"] = "0.0"
+        elif var.causality == "parameter":
+            value = values[var.name]
+            body["start"] = str(int(value)) if var.type == "Integer" else _real(value)
+        ET.SubElement(sv, var.type, body)
+
+
+def _structure(parent: ET.Element, variables: list[Variable]) -> None:
+    outputs = [str(i) for i, var in enumerate(variables, 1) if var.causality == "output"]
+    for tag in ("Outputs", "InitialUnknowns"):
+        group = ET.SubElement(parent, tag)
+        for index in outputs:
+            ET.SubElement(group, "Unknown", {"index": index, "dependencies": ""})

@@ -1,0 +1,177 @@
+"""The binary resource that carries a rotor from numpy to the FMU's C code.
+
+``resources/rotor.bin``, format version 1, little-endian throughout::
+
+    offset  bytes  type          field
+    0       8      char[8]       magic b"ROTORFMU"
+    8       4      uint32        version = 1
+    12      4      uint32        header_bytes = 184
+    16      8      uint64        file_bytes: the whole file, CRC included
+    24      4      uint32        n_dof: free DOF (the matrices' size)
+    28      4      uint32        kd: half-bandwidth (3)
+    32      4      uint32        n_nodes
+    36      4      uint32        n_obs: observed nodes (output groups)
+    40      48     char[48]      guid, ASCII, NUL padded (the modelDescription's)
+    88      80     float64[10]   defaults: internal_step, damping_alpha, damping_beta,
+                                 unbalance_me, unbalance_phase, backward_amplitude,
+                                 backward_phase, ratio_amplitude, ratio_n, ratio_phase
+    168     16     int32[4]      defaults: unbalance_node, backward_node, ratio_node, 0
+    184            float64[n_dof][2 kd + 1] each: K, M, G, Cs in row band storage,
+                                 A[i, j] at row i, column j - i + kd (0 outside A)
+                   int32[n_nodes] node_dof: free-DOF index of each node's z, -1 pinned
+                   int32[n_obs]   observed: the node of each output group
+    end - 4 4      uint32        CRC-32 (zlib.crc32) of every byte before it
+
+Cs holds the support dampers: the FMU forms C = alpha M + beta K + Cs, so
+``damping_alpha`` and ``damping_beta`` can be overridden.  The guid is a hash
+of everything else, so equal content has an equal guid.  The C reader
+(``c/resource.c``) checks magic, version, header size, sizes, length, CRC,
+finite matrices with a positive mass diagonal and a consistent DOF map, and
+fails with a message naming what is wrong; :func:`unpack` checks the framing
+(magic, version, sizes, length, CRC).
+
+Examples
+--------
+>>> from rotorsim.model import Material, Rotor, Section, Support
+>>> from rotorsim.assembly import assemble
+>>> from rotorsim.fmu.parameters import FMUParameters
+>>> model = assemble(Rotor("shaft", (Section(0.6, 4, Material(2e11, 7810.0), diameter=0.015),),
+...                        supports=(Support(0.0), Support(0.6))))
+>>> data = pack(model, FMUParameters.of(model, [], 1e-4), observe=[2])
+>>> r = unpack(data)
+>>> r.n_dof, r.observed.tolist(), bool((r.bands["K"] == band_rows(model.K)).all())
+(8, [2], True)
+"""
+from __future__ import annotations
+
+import hashlib
+import struct
+import uuid
+import zlib
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.sparse as sp
+
+from ..assembly import Model
+from .errors import ResourceError
+from .parameters import FMUParameters
+
+MAGIC = b"ROTORFMU"
+VERSION = 1
+KD = 3
+HEADER = struct.Struct("<8sIIQIIII48s10d4i")
+REAL_FIELDS = ("internal_step", "damping_alpha", "damping_beta", "unbalance_me", "unbalance_phase",
+               "backward_amplitude", "backward_phase", "ratio_amplitude", "ratio_n", "ratio_phase")
+INTEGER_FIELDS = ("unbalance_node", "backward_node", "ratio_node")
+MATRICES = ("K", "M", "G", "Cs")
+assert HEADER.size == 184
+
+
+def band_rows(a, kd: int = KD) -> np.ndarray:
+    """Row band storage (n, 2 kd + 1) of a sparse matrix with half-bandwidth kd: A[i, j] at [i, j - i + kd]."""
+    coo = sp.coo_array(a)
+    coo.sum_duplicates()
+    if coo.nnz and np.abs(coo.row - coo.col).max() > kd:
+        raise ResourceError(f"matrix is not banded with half-bandwidth {kd}")
+    out = np.zeros((a.shape[0], 2 * kd + 1))
+    out[coo.row, coo.col - coo.row + kd] = coo.data
+    return out
+
+
+def model_bands(model: Model) -> dict[str, np.ndarray]:
+    """K, M, G and Cs = C - (alpha M + beta K) of a model, in row band storage."""
+    k, m = band_rows(model.K), band_rows(model.M)
+    damping = model.rotor.damping
+    bands = {"K": k, "M": m, "G": band_rows(model.G),
+             "Cs": band_rows(model.C) - (damping.alpha * m + damping.beta * k)}
+    for name, b in bands.items():
+        if not np.allclose(b, _transposed(b), rtol=1e-12, atol=1e-300):
+            raise ResourceError(f"{name} is not symmetric")
+    return bands
+
+
+def _transposed(b: np.ndarray) -> np.ndarray:
+    """The band of A^T: B[i, d] = A[i + d - kd, i]."""
+    n, w = b.shape
+    kd = w // 2
+    out = np.zeros_like(b)
+    for d in range(w):
+        i = np.arange(n)
+        j = i + d - kd
+        ok = (j >= 0) & (j < n)
+        out[i[ok], d] = b[j[ok], 2 * kd - d]
+    return out
+
+
+def node_dof_map(model: Model) -> np.ndarray:
+    """Free-DOF index of every node's z, -1 where it is pinned."""
+    return np.array([-1 if (d := model.z_dof(i)) is None else d for i in range(model.rotor.n_nodes)], dtype="<i4")
+
+
+def _body(model: Model, observe) -> bytes:
+    bands = model_bands(model)
+    mats = b"".join(np.ascontiguousarray(bands[name], dtype="<f8").tobytes() for name in MATRICES)
+    return mats + node_dof_map(model).tobytes() + np.asarray(observe, dtype="<i4").tobytes()
+
+
+def _header(model: Model, params: FMUParameters, n_obs: int, guid: bytes, file_bytes: int) -> bytes:
+    reals = [float(getattr(params, f)) for f in REAL_FIELDS]
+    ints = [int(getattr(params, f)) for f in INTEGER_FIELDS] + [0]
+    return HEADER.pack(MAGIC, VERSION, HEADER.size, file_bytes, model.n_dof, KD, model.rotor.n_nodes, n_obs,
+                       guid, *reals, *ints)
+
+
+def pack(model: Model, params: FMUParameters, observe) -> bytes:
+    """The resource file of ``model`` with default parameters ``params`` and observed nodes ``observe``."""
+    observe = [int(i) for i in observe]
+    if any(not 0 <= i < model.rotor.n_nodes for i in observe):
+        raise ResourceError(f"observed nodes must be in [0, {model.rotor.n_nodes}), got {observe}")
+    body = _body(model, observe)
+    size = HEADER.size + len(body) + 4
+    blank = _header(model, params, len(observe), b"", size) + body
+    guid = "{" + str(uuid.UUID(bytes=hashlib.sha256(blank).digest()[:16])) + "}"
+    data = _header(model, params, len(observe), guid.encode("ascii"), size) + body
+    return data + struct.pack("<I", zlib.crc32(data))
+
+
+@dataclass(frozen=True, eq=False)
+class Resource:
+    """The content of a resource file (see the module docstring)."""
+
+    guid: str
+    n_dof: int
+    kd: int
+    n_nodes: int
+    observed: np.ndarray
+    node_dof: np.ndarray
+    bands: dict
+    defaults: dict
+
+
+def unpack(data: bytes) -> Resource:
+    """Read a resource file's bytes, checking magic, version, sizes, length and CRC."""
+    if len(data) < HEADER.size + 4:
+        raise ResourceError(f"truncated: {len(data)} bytes, a header needs {HEADER.size + 4}")
+    fields = HEADER.unpack_from(data)
+    magic, version, header_bytes, file_bytes, n_dof, kd, n_nodes, n_obs, guid = fields[:9]
+    if magic != MAGIC:
+        raise ResourceError(f"not a rotorsim resource (magic {magic!r}, expected {MAGIC!r})")
+    if version != VERSION or header_bytes != HEADER.size:
+        raise ResourceError(f"Expected format version {VERSION} with a {HEADER.size}-byte header "
+                            f"but was version {version} with {header_bytes}")
+    width = 2 * kd + 1
+    expected = HEADER.size + 4 * 8 * n_dof * width + 4 * (n_nodes + n_obs) + 4
+    if file_bytes != expected or len(data) != expected:
+        raise ResourceError(f"Expected {expected} bytes but the header says {file_bytes} and there are {len(data)}")
+    if zlib.crc32(data[:-4]) != struct.unpack_from("<I", data, len(data) - 4)[0]:
+        raise ResourceError("corrupt (CRC-32 mismatch)")
+    at = HEADER.size
+    bands = {}
+    for name in MATRICES:
+        bands[name] = np.frombuffer(data, "<f8", n_dof * width, at).reshape(n_dof, width).copy()
+        at += 8 * n_dof * width
+    node_dof = np.frombuffer(data, "<i4", n_nodes, at).copy()
+    observed = np.frombuffer(data, "<i4", n_obs, at + 4 * n_nodes).copy()
+    defaults = dict(zip(REAL_FIELDS, fields[9:19])) | dict(zip(INTEGER_FIELDS, fields[19:22]))
+    return Resource(guid.rstrip(b"\0").decode("ascii"), n_dof, kd, n_nodes, observed, node_dof, bands, defaults)

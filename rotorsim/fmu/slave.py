@@ -1,0 +1,148 @@
+"""One instance of a rotorsim FMU in fmpy's ``FMU2Slave``, with every FMI call checked.
+
+Each failing call raises :class:`~rotorsim.fmu.errors.FMUCallError` naming the
+function and carrying what the FMU logged.  The hot calls (set the speed and
+its slope, step, read the outputs) use preallocated ctypes arrays.
+"""
+from __future__ import annotations
+
+import ctypes
+import tempfile
+from contextlib import contextmanager
+from pathlib import Path
+
+import numpy as np
+from fmpy import extract, read_model_description
+from fmpy.fmi1 import FMICallException
+from fmpy.fmi2 import (FMU2Slave, defaultCallbacks, fmi2CallbackFunctions, fmi2CallbackLoggerTYPE, fmi2Integer,
+                       fmi2Real, fmi2True, fmi2ValueReference)
+
+from . import variables as v
+from .errors import FMUCallError
+
+FMI2_ERROR = 3
+
+
+class RotorSlave:
+    """A rotorsim FMU, extracted and instantiated; use as a context manager (frees the instance)."""
+
+    def __init__(self, fmu_path, instance_name: str = "rotor"):
+        self._tmp = tempfile.TemporaryDirectory(prefix="rotorsim-fmu-")
+        self.description = read_model_description(str(fmu_path))
+        self.vrs = {var.name: var.valueReference for var in self.description.modelVariables}
+        self.messages: list[str] = []
+        self._logger = fmi2CallbackLoggerTYPE(self._log)
+        self._callbacks = fmi2CallbackFunctions(logger=self._logger, allocateMemory=defaultCallbacks.allocateMemory,
+                                                freeMemory=defaultCallbacks.freeMemory)
+        try:
+            from fmpy.logging import addLoggerProxy      # formats the FMU's "%s" arguments
+            addLoggerProxy(ctypes.byref(self._callbacks))
+        except Exception:  # pragma: no cover - fmpy without its logging library: raw format strings
+            pass
+        unzipped = extract(str(fmu_path), unzipdir=self._tmp.name)
+        self.fmu = FMU2Slave(guid=self.description.guid, unzipDirectory=unzipped, instanceName=instance_name,
+                             modelIdentifier=self.description.coSimulation.modelIdentifier)
+        self._instantiate()
+        self._speed = (fmi2ValueReference * 1)(v.SPEED)
+        self._value = (fmi2Real * 1)()
+        self._order = (fmi2Integer * 1)(1)
+
+    def _log(self, env, name, status, category, message):
+        self.messages.append(message.decode("utf-8", "replace"))
+
+    def _instantiate(self):
+        self.messages.clear()
+        try:
+            self.fmu.instantiate(callbacks=self._callbacks)
+        except Exception as e:
+            self.fmu.freeLibrary()
+            self._tmp.cleanup()
+            raise FMUCallError("fmi2Instantiate", FMI2_ERROR, self.messages) from e
+
+    @contextmanager
+    def checked(self):
+        """Turn fmpy's FMICallException into FMUCallError with the FMU's messages."""
+        self.messages.clear()
+        try:
+            yield
+        except FMICallException as e:
+            raise FMUCallError(e.function, e.status, self.messages) from None
+
+    def __enter__(self) -> "RotorSlave":
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.close()
+
+    def close(self) -> None:
+        if self.fmu is not None:
+            self.fmu.freeInstance()
+            self.fmu = None
+            self._tmp.cleanup()
+
+    # ---- set-up --------------------------------------------------------------------
+
+    def set_parameters(self, real: dict[int, float], integer: dict[int, int]) -> None:
+        with self.checked():
+            self.fmu.setReal(list(real), list(real.values()))
+            self.fmu.setInteger(list(integer), list(integer.values()))
+
+    def initialize(self, start: float, stop: float | None, speed: float, slope: float) -> None:
+        """Set up the experiment, set the speed and its slope at ``start``, leave initialization."""
+        with self.checked():
+            self.fmu.setupExperiment(startTime=start, stopTime=stop)
+            self.fmu.enterInitializationMode()
+            self.set_speed(speed, slope)
+            self.fmu.exitInitializationMode()
+
+    # ---- the hot calls (inside ``checked``) -------------------------------------------
+
+    def set_speed(self, speed: float, slope: float) -> None:
+        """The speed input at the current time and its slope over the next step."""
+        f, c = self.fmu, self.fmu.component
+        self._value[0] = speed
+        f.fmi2SetReal(c, self._speed, 1, self._value)
+        self._value[0] = slope
+        f.fmi2SetRealInputDerivatives(c, self._speed, 1, self._order, self._value)
+
+    def step(self, t: float, h: float) -> None:
+        self.fmu.fmi2DoStep(self.fmu.component, t, h, fmi2True)
+
+    def reader(self, vrs) -> "Reader":
+        """A reader of the Real values of ``vrs`` into a numpy array."""
+        return Reader(self, vrs)
+
+
+class Reader:
+    """fmi2GetReal of a fixed list of value references; ``read()`` returns a numpy view, refilled each call."""
+
+    def __init__(self, slave: RotorSlave, vrs):
+        self._slave = slave
+        self._vrs = (fmi2ValueReference * len(vrs))(*vrs)
+        self._values = (fmi2Real * len(vrs))()
+        self._n = len(vrs)
+        self.array = np.frombuffer(self._values, dtype=np.float64)
+
+    def read(self) -> np.ndarray:
+        f = self._slave.fmu
+        f.fmi2GetReal(f.component, self._vrs, self._n, self._values)
+        return self.array
+
+
+def output_vrs_of(description, nodes) -> list[int]:
+    """Value references of x_i, y_i of each node, interleaved, from a model description."""
+    names = {var.name: var.valueReference for var in description.modelVariables}
+    return [names[f"{axis}_{i}"] for i in nodes for axis in ("x", "y")]
+
+
+def observed_nodes(description) -> list[int]:
+    """The nodes that have outputs in a model description."""
+    return sorted(int(var.name[2:]) for var in description.modelVariables if var.name.startswith("x_"))
+
+
+def unzipped_resource(fmu_path) -> bytes:
+    """resources/rotor.bin of an FMU file."""
+    import zipfile
+
+    with zipfile.ZipFile(Path(fmu_path)) as zf:
+        return zf.read("resources/rotor.bin")

@@ -1,0 +1,81 @@
+"""The FMU's variables: value references, names, causalities, units and descriptions.
+
+The value references mirror ``c/model.h`` (``tests/test_fmu_export.py`` checks
+that they agree).  Outputs of the k-th observed node ``i`` are ``x_<i>``,
+``y_<i>`` and ``amplitude_<i>`` at ``OUTPUTS + 3k + (0, 1, 2)``.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+SPEED, ANGLE, INTERNAL_STEP = 0, 1, 2
+UNBALANCE_ME, UNBALANCE_PHASE = 3, 4
+BACKWARD_AMPLITUDE, BACKWARD_PHASE = 5, 6
+RATIO_AMPLITUDE, RATIO_N, RATIO_PHASE = 7, 8, 9
+DAMPING_ALPHA, DAMPING_BETA = 10, 11
+UNBALANCE_NODE, BACKWARD_NODE, RATIO_NODE = 12, 13, 14
+OUTPUTS = 100
+
+
+@dataclass(frozen=True)
+class Variable:
+    """One scalar variable of modelDescription.xml."""
+
+    name: str
+    vr: int
+    type: str             # "Real" or "Integer"
+    causality: str        # "input", "output" or "parameter"
+    unit: str | None
+    description: str
+
+    @property
+    def variability(self) -> str:
+        return "fixed" if self.causality == "parameter" else "continuous"
+
+
+#: Real parameters: (value reference, name, unit, description).
+REAL_PARAMETERS = (
+    (INTERNAL_STEP, "internal_step", "s",
+     "internal Newmark step: an fmi2DoStep of size H takes ceil(H / internal_step) equal steps"),
+    (UNBALANCE_ME, "unbalance_me", "kg.m", "unbalance me: force me (W^2 - j dW/dt) e^{j (phi + phase)}"),
+    (UNBALANCE_PHASE, "unbalance_phase", "rad", "phase of the unbalance's heavy spot"),
+    (BACKWARD_AMPLITUDE, "backward_amplitude", "N",
+     "backward force F0 e^{-j (phi + phase)}: rotates against the spin at spin speed"),
+    (BACKWARD_PHASE, "backward_phase", "rad", "phase of the backward force"),
+    (RATIO_AMPLITUDE, "ratio_amplitude", "N", "ratio force F0 e^{j (phi / n + phase)}: rotates at W / n"),
+    (RATIO_N, "ratio_n", None, "spin/whirl ratio n of the ratio force (non-zero)"),
+    (RATIO_PHASE, "ratio_phase", "rad", "phase of the ratio force"),
+    (DAMPING_ALPHA, "damping_alpha", "1/s", "Rayleigh damping: C = alpha M + beta K + support dampers"),
+    (DAMPING_BETA, "damping_beta", "s", "Rayleigh damping: C = alpha M + beta K + support dampers"),
+)
+
+#: Integer parameters: (value reference, name, description).
+INTEGER_PARAMETERS = (
+    (UNBALANCE_NODE, "unbalance_node", "node the unbalance acts on (not a pinned one)"),
+    (BACKWARD_NODE, "backward_node", "node the backward force acts on (not a pinned one)"),
+    (RATIO_NODE, "ratio_node", "node the ratio force acts on (not a pinned one)"),
+)
+
+
+def output_vrs(k: int) -> tuple[int, int, int]:
+    """Value references of x, y and amplitude of the k-th observed node."""
+    return OUTPUTS + 3 * k, OUTPUTS + 3 * k + 1, OUTPUTS + 3 * k + 2
+
+
+def variables(observed, positions, labels) -> list[Variable]:
+    """All variables, in modelDescription order, for observed nodes with their positions (m) and labels."""
+    out = [
+        Variable("speed", SPEED, "Real", "input", "rad/s",
+                 "spin speed W; within a step W(t) = speed + W' (t - t_c) with W' from "
+                 "fmi2SetRealInputDerivatives (order 1), reset to 0 by fmi2SetReal"),
+        Variable("angle", ANGLE, "Real", "output", "rad", "spin angle phi, the exact integral of W dt"),
+    ]
+    out += [Variable(name, vr, "Real", "parameter", unit, text) for vr, name, unit, text in REAL_PARAMETERS]
+    out += [Variable(name, vr, "Integer", "parameter", None, text) for vr, name, text in INTEGER_PARAMETERS]
+    for k, (node, s, label) in enumerate(zip(observed, positions, labels)):
+        where = f"node {node} at s = {s:.6g} m" + (f" ({label})" if label else "")
+        vx, vy, va = output_vrs(k)
+        out += [Variable(f"x_{node}", vx, "Real", "output", "m", f"displacement x = Re z of {where}"),
+                Variable(f"y_{node}", vy, "Real", "output", "m", f"displacement y = Im z of {where}"),
+                Variable(f"amplitude_{node}", va, "Real", "output", "m", f"orbit radius |z| of {where}")]
+    return out

@@ -42,7 +42,8 @@ log = logging.getLogger(__name__)
 
 C_DIR = Path(__file__).parent / "c"
 SOURCES = ("fmi2_api.c", "model.c", "band.c", "resource.c")
-HEADERS = ("model.h", "band.h", "resource.h", "fmi2Functions.h", "fmi2FunctionTypes.h", "fmi2TypesPlatform.h")
+HEADERS = ("internal.h", "model.h", "band.h", "resource.h",
+           "fmi2Functions.h", "fmi2FunctionTypes.h", "fmi2TypesPlatform.h")
 CFLAGS = ("-std=c99", "-O2", "-Wall", "-Wextra", "-Werror", "-fPIC", "-shared", "-fvisibility=hidden",
           "-ffp-contract=off")
 _compiled: dict[str, bytes] = {}

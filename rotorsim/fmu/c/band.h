@@ -3,13 +3,15 @@
 #ifndef ROTORSIM_BAND_H
 #define ROTORSIM_BAND_H
 
+#include "internal.h"
+
 typedef struct { double re, im; } cplx;
 
 /* Factor a in place into unit-lower L and upper U (same band); rpiv[i] = 1 / U[i][i].
  * Returns 0, or i + 1 when pivot i is zero or not finite. */
-int band_lu(cplx *a, cplx *rpiv, int n, int kd);
+ROTORSIM_INTERNAL int band_lu(cplx *a, cplx *rpiv, int n, int kd);
 
 /* Solve (LU) x = b in place, b overwritten by x. */
-void band_solve(const cplx *lu, const cplx *rpiv, int n, int kd, cplx *b);
+ROTORSIM_INTERNAL void band_solve(const cplx *lu, const cplx *rpiv, int n, int kd, cplx *b);
 
 #endif

@@ -4,6 +4,8 @@
 #ifndef ROTORSIM_MODEL_H
 #define ROTORSIM_MODEL_H
 
+#include "internal.h"
+
 #include <stddef.h>
 
 /* Value references (mirrored in rotorsim/fmu/variables.py; a test checks it). */
@@ -31,35 +33,35 @@
 
 typedef struct Model Model;
 
-int model_new(const char *resource_path, Model **out, char *msg, size_t len);
-void model_free(Model *m);
-const char *model_guid(const Model *m);
+ROTORSIM_INTERNAL int model_new(const char *resource_path, Model **out, char *msg, size_t len);
+ROTORSIM_INTERNAL void model_free(Model *m);
+ROTORSIM_INTERNAL const char *model_guid(const Model *m);
 /* Parameters back to their defaults, the rotor at rest, t = 0, speed and angle 0. */
-void model_reset(Model *m);
+ROTORSIM_INTERNAL void model_reset(Model *m);
 
 /* Variables.  Setting checks the value first and changes nothing on failure;
  * parameters are accepted only while `parameters_settable`. */
-int model_get_real(const Model *m, unsigned vr, double *value, char *msg, size_t len);
-int model_check_real(const Model *m, unsigned vr, double value, int parameters_settable, char *msg, size_t len);
-void model_set_real(Model *m, unsigned vr, double value);
-int model_get_integer(const Model *m, unsigned vr, int *value, char *msg, size_t len);
-int model_check_integer(const Model *m, unsigned vr, int value, int parameters_settable, char *msg, size_t len);
-void model_set_integer(Model *m, unsigned vr, int value);
+ROTORSIM_INTERNAL int model_get_real(const Model *m, unsigned vr, double *value, char *msg, size_t len);
+ROTORSIM_INTERNAL int model_check_real(const Model *m, unsigned vr, double value, int parameters_settable, char *msg, size_t len);
+ROTORSIM_INTERNAL void model_set_real(Model *m, unsigned vr, double value);
+ROTORSIM_INTERNAL int model_get_integer(const Model *m, unsigned vr, int *value, char *msg, size_t len);
+ROTORSIM_INTERNAL int model_check_integer(const Model *m, unsigned vr, int value, int parameters_settable, char *msg, size_t len);
+ROTORSIM_INTERNAL void model_set_integer(Model *m, unsigned vr, int value);
 /* d^order speed/dt^order: only order 1 of the speed input. */
-int model_check_input_derivative(const Model *m, unsigned vr, int order, double value, char *msg, size_t len);
-void model_set_input_derivative(Model *m, unsigned vr, double value);
+ROTORSIM_INTERNAL int model_check_input_derivative(const Model *m, unsigned vr, int order, double value, char *msg, size_t len);
+ROTORSIM_INTERNAL void model_set_input_derivative(Model *m, unsigned vr, double value);
 
-double model_time(const Model *m);
-void model_set_time(Model *m, double t);
+ROTORSIM_INTERNAL double model_time(const Model *m);
+ROTORSIM_INTERNAL void model_set_time(Model *m, double t);
 /* Advance from t_c (the caller checked it is model_time(m) within roundoff)
  * to t_c + H in ceil(H / internal_step) equal internal steps, the input speed
  * following speed + speed' (t - t_c); afterwards the time is t_c + H. */
-int model_do_step(Model *m, double tc, double H, char *msg, size_t len);
+ROTORSIM_INTERNAL int model_do_step(Model *m, double tc, double H, char *msg, size_t len);
 
 /* The state as a flat blob (parameters, time, inputs, angle, z, v, a). */
-size_t model_state_size(const Model *m);
-void model_state_save(const Model *m, void *blob);
-int model_state_check(const Model *m, const void *blob, char *msg, size_t len);
-void model_state_restore(Model *m, const void *blob);
+ROTORSIM_INTERNAL size_t model_state_size(const Model *m);
+ROTORSIM_INTERNAL void model_state_save(const Model *m, void *blob);
+ROTORSIM_INTERNAL int model_state_check(const Model *m, const void *blob, char *msg, size_t len);
+ROTORSIM_INTERNAL void model_state_restore(Model *m, const void *blob);
 
 #endif

@@ -6,6 +6,8 @@
 #ifndef ROTORSIM_RESOURCE_H
 #define ROTORSIM_RESOURCE_H
 
+#include "internal.h"
+
 #include <stddef.h>
 
 #define ROTOR_RESOURCE_FILE "rotor.bin"
@@ -37,7 +39,7 @@ typedef struct {
 
 /* Read and check the file at path.  Returns 0 and sets *out, or returns -1
  * with a message in msg (never NULL-terminated beyond len). */
-int rotor_data_read(const char *path, RotorData **out, char *msg, size_t len);
-void rotor_data_free(RotorData *data);
+ROTORSIM_INTERNAL int rotor_data_read(const char *path, RotorData **out, char *msg, size_t len);
+ROTORSIM_INTERNAL void rotor_data_free(RotorData *data);
 
 #endif

@@ -74,7 +74,7 @@ static unsigned char *slurp(const char *path, size_t *size, char *msg, size_t le
     if (n < 0 || fseek(f, 0, SEEK_SET) != 0) {
         fail(msg, len, "cannot determine its size", path);
     } else if ((unsigned long)n > MAX_FILE_BYTES) {
-        fail(msg, len, "larger than 1 GiB", path);
+        fail(msg, len, "not a regular file, or larger than 1 GiB", path);
     } else if (!(buf = malloc(n > 0 ? (size_t)n : 1))) {
         fail(msg, len, "out of memory", path);
     } else if (fread(buf, 1, (size_t)n, f) != (size_t)n) {

@@ -259,7 +259,8 @@ fmi2Component fmi2Instantiate(fmi2String instanceName, fmi2Type fmuType, fmi2Str
     Model *model = NULL;
     if (model_new(path, &model, msg, sizeof msg)) { log_raw(functions, instanceName, "%s: %s", f, msg); return NULL; }
     if (strcmp(fmuGUID, model_guid(model)) != 0) {
-        log_raw(functions, instanceName, "%s: Expected fmuGUID = '%s' but was '%.200s'.", f, model_guid(model), fmuGUID);
+        log_raw(functions, instanceName, "%s: Expected fmuGUID = '%s' but was '%.200s'.", f, model_guid(model),
+                fmuGUID);
         model_free(model);
         return NULL;
     }

@@ -11,6 +11,20 @@ reference's (same times, speeds, slopes, angles and scheme).
 
 Differences from the numpy engine: ``snapshots`` include t = 0, and the FMU
 carries one force of each kind (unbalance, backward, ratio force).
+
+Examples
+--------
+>>> from rotorsim.model import Material, Rotor, Section, Support, Disc
+>>> from rotorsim.assembly import assemble
+>>> from rotorsim.excitation import Unbalance
+>>> from rotorsim.transient import simulate
+>>> rotor = Rotor("shaft", (Section(0.6, 6, Material(2e11, 7810.0), diameter=0.015),),
+...               supports=(Support(0.0), Support(0.6)), discs=(Disc(0.2, 1.0, 0.005, 0.01),))
+>>> model, profile = assemble(rotor), SpeedProfile.ramp(100.0, 120.0, rate=200.0)
+>>> fmu = simulate_fmu(model, profile, [Unbalance(0.2, 1e-4)], dt=1e-4)
+>>> ref = simulate(model, profile, [Unbalance(0.2, 1e-4)], dt=1e-4)
+>>> fmu.z.shape, bool(abs(fmu.z - ref.z).max() < 1e-9 * abs(ref.z).max())
+((1001, 1), True)
 """
 from __future__ import annotations
 
@@ -31,11 +45,15 @@ from .slave import RotorSlave, observed_nodes, output_vrs_of, unzipped_resource
 
 
 def communication_points(profile: SpeedProfile, interval: float) -> np.ndarray:
-    """n * interval up to the end of the profile (covering it), merged with the profile's breakpoints."""
+    """n * interval up to the end of the profile (covering it), merged with the profile's breakpoints.
+
+    A breakpoint within 1e-9 interval of a grid point is that grid point.
+    """
     steps = int(np.ceil(profile.duration / interval - 1e-9))
     grid = np.arange(steps + 1) * interval
-    extra = [b for b in profile.t if np.abs(grid - b).min() > 1e-9 * interval]
-    return np.union1d(grid, extra)
+    at = np.clip(np.searchsorted(grid, profile.t), 1, len(grid) - 1)
+    nearest = np.minimum(np.abs(grid[at] - profile.t), np.abs(grid[at - 1] - profile.t))
+    return np.union1d(grid, profile.t[nearest > 1e-9 * interval])
 
 
 def _check_steps(dt, output_interval) -> float:
@@ -72,7 +90,7 @@ def simulate_fmu(model: Model, profile: SpeedProfile, excitations, dt: float, ob
         build one in a temporary directory); it must observe the nodes asked
         for, and every node when ``snapshots`` > 0.
     output_interval : the communication step H (default ``dt``); results are
-        recorded at every communication point.
+        recorded at every communication point (``result.t``), ``result.dt`` is ``dt``.
 
     Raises
     ------

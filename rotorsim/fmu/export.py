@@ -132,9 +132,10 @@ def build_fmu(model: Model, path, excitations, observe=None, internal_step: floa
     data = resource.pack(model, params, nodes)
     guid = resource.unpack(data).guid
     ident = model_identifier(path)
+    table = variables(nodes, model.node_positions[nodes], _labels(model, nodes, excitations), model.rotor.n_nodes)
     xml = model_description.render(
-        variables(nodes, model.node_positions[nodes], _labels(model, nodes, excitations)), params, guid=guid,
-        model_name=model.rotor.name, identifier=ident, sources=list(SOURCES), version=_package_version(),
+        table, params, guid=guid, model_name=model.rotor.name, identifier=ident, sources=list(SOURCES),
+        version=_package_version(),
         description=f"{model.rotor.name}: {model.rotor.n_elements} elements ({model.scheme}), "
                     f"{model.n_dof} complex DOF, run-up response in complex coordinates")
     plat, ext = platform()

@@ -71,6 +71,9 @@ def _variables(parent: ET.Element, variables: list[Variable], params: FMUParamet
         body = {}
         if var.unit:
             body["unit"] = var.unit
+        for bound in ("min", "max"):
+            if getattr(var, bound) is not None:
+                body[bound] = str(getattr(var, bound))
         if var.causality == "input":
             body["start"] = "0.0"
         elif var.causality == "parameter":

@@ -27,6 +27,8 @@ class Variable:
     causality: str        # "input", "output" or "parameter"
     unit: str | None
     description: str
+    min: float | int | None = None
+    max: float | int | None = None
 
     @property
     def variability(self) -> str:
@@ -62,7 +64,7 @@ def output_vrs(k: int) -> tuple[int, int, int]:
     return OUTPUTS + 3 * k, OUTPUTS + 3 * k + 1, OUTPUTS + 3 * k + 2
 
 
-def variables(observed, positions, labels) -> list[Variable]:
+def variables(observed, positions, labels, n_nodes: int) -> list[Variable]:
     """All variables, in modelDescription order, for observed nodes with their positions (m) and labels."""
     out = [
         Variable("speed", SPEED, "Real", "input", "rad/s",
@@ -70,8 +72,10 @@ def variables(observed, positions, labels) -> list[Variable]:
                  "fmi2SetRealInputDerivatives (order 1), reset to 0 by fmi2SetReal"),
         Variable("angle", ANGLE, "Real", "output", "rad", "spin angle phi, the exact integral of W dt"),
     ]
-    out += [Variable(name, vr, "Real", "parameter", unit, text) for vr, name, unit, text in REAL_PARAMETERS]
-    out += [Variable(name, vr, "Integer", "parameter", None, text) for vr, name, text in INTEGER_PARAMETERS]
+    out += [Variable(name, vr, "Real", "parameter", unit, text, min=0.0 if vr in (DAMPING_ALPHA, DAMPING_BETA) else None)
+            for vr, name, unit, text in REAL_PARAMETERS]
+    out += [Variable(name, vr, "Integer", "parameter", None, text, min=0, max=n_nodes - 1)
+            for vr, name, text in INTEGER_PARAMETERS]
     for k, (node, s, label) in enumerate(zip(observed, positions, labels)):
         where = f"node {node} at s = {s:.6g} m" + (f" ({label})" if label else "")
         vx, vy, va = output_vrs(k)

@@ -72,7 +72,8 @@ def variables(observed, positions, labels, n_nodes: int) -> list[Variable]:
                  "fmi2SetRealInputDerivatives (order 1), reset to 0 by fmi2SetReal"),
         Variable("angle", ANGLE, "Real", "output", "rad", "spin angle phi, the exact integral of W dt"),
     ]
-    out += [Variable(name, vr, "Real", "parameter", unit, text, min=0.0 if vr in (DAMPING_ALPHA, DAMPING_BETA) else None)
+    damping = (DAMPING_ALPHA, DAMPING_BETA)
+    out += [Variable(name, vr, "Real", "parameter", unit, text, min=0.0 if vr in damping else None)
             for vr, name, unit, text in REAL_PARAMETERS]
     out += [Variable(name, vr, "Integer", "parameter", None, text, min=0, max=n_nodes - 1)
             for vr, name, text in INTEGER_PARAMETERS]

@@ -26,8 +26,9 @@ constant speed it vanishes, and the equation is the formulation's.
 The scheme (Newmark average acceleration, gamma = 1/2, beta = 1/4:
 unconditionally stable, second order, no numerical damping).  Step k -> k+1,
 t_{k+1} = t_0 + (k+1) h (never accumulated), with Omega = Omega(t_{k+1}),
-dOmega = the slope of the speed segment ending at t_{k+1}, phi = phi(t_{k+1})
-exact, f = f(t_{k+1})::
+dOmega = the slope of the speed segment holding the step (taken at its
+midpoint, so rounding of t_{k+1} onto a breakpoint cannot pick the next
+segment), phi = phi(t_{k+1}) exact, f = f(t_{k+1})::
 
     z* = z_k + h v_k + h^2/4 a_k,      v* = v_k + h/2 a_k
     S  = M + h/2 (C - j Omega G) + h^2/4 (K - j/2 dOmega G)
@@ -182,8 +183,7 @@ def simulate(model: Model, profile: SpeedProfile, excitations: list[Excitation],
         raise TransientError(f"dt = {dt!r} is longer than the run ({profile.duration} s)")
     t = np.arange(steps + 1) * dt
     speed, angle = profile.speed(t), profile.angle(t)
-    accel = profile.accel(t, left=True)
-    accel[0] = profile.accel(0.0)
+    accel = np.concatenate([[profile.accel(0.0)], profile.accel((t[:-1] + t[1:]) / 2)])
     dofs, forces = _force_table(model, excitations, t, speed, accel, angle)
     nodes = np.array(sorted(set(observe)) if observe is not None else _default_nodes(model, excitations))
     obs_dof = [model.z_dof(n) for n in nodes]
@@ -199,6 +199,8 @@ def simulate(model: Model, profile: SpeedProfile, excitations: list[Excitation],
     f = np.zeros(n, dtype=complex)
     f[dofs] = forces[:, 0]
     a = stepper.initial_accel(f, speed[0], accel[0], z, v)
+    if 0 in snap_at:
+        snaps.append((t[0], model.expand(z)[0]))
     every = max(1, steps // 200)
     for k in range(1, steps + 1):
         f = np.zeros(n, dtype=complex)

@@ -1,7 +1,7 @@
 """The simulators a command can run: the numpy reference, or the FMU through fmpy."""
 from __future__ import annotations
 
-ENGINES = ("python", "fmu")
+ENGINES = ("fmu", "python")   # the first is the default
 
 
 def engine_function(name: str):

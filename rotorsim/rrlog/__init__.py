@@ -1,0 +1,28 @@
+"""Run logs as Rerun recordings (.rrd): writing, the default dashboard, reading back.
+
+Take results, never recompute them::
+
+    with RunLog(path, "runup", slug(rotor.name), utc_stamp(), {"rotor": rotor.name}) as log:
+        log_rotor(log, rotor)
+        log_runup(log, "run1", "run-up", result, rotor)
+    recording = open_recording(path)
+    recording.series("runs/run1/speed").values      # every sample, float64
+
+Modules: :mod:`.writer` (the file, ids, timelines, events, finalizing),
+:mod:`.runs` (time series and decimated geometry of a run), :mod:`.geometry`
+(the rotor in 3D), :mod:`.charts` and :mod:`.diagrams` (static charts:
+amplitude vs spin speed, Campbell), :mod:`.summary` (critical speeds,
+checks, tables), :mod:`.blueprint` (the dashboard), :mod:`.reader`.
+"""
+from .diagrams import log_amplitude_chart, log_campbell
+from .geometry import log_rotor
+from .names import APPLICATION_ID, SPEED_TIMELINE, TIME
+from .reader import Recording, RecordingError, Series, open_recording, read_series
+from .runs import log_runup
+from .summary import log_critical_speeds, log_verification, runup_table
+from .writer import RunLog, default_path, slug, utc_stamp
+
+__all__ = ["APPLICATION_ID", "Recording", "RecordingError", "RunLog", "SPEED_TIMELINE", "Series", "TIME",
+           "default_path", "log_amplitude_chart", "log_campbell", "log_critical_speeds", "log_rotor",
+           "log_runup", "log_verification", "open_recording", "read_series", "runup_table", "slug",
+           "utc_stamp"]

@@ -1,0 +1,69 @@
+"""The rotor as static 3D geometry under ``rotor/``: shaft sections, discs, supports.
+
+World axes: X along the shaft (the axial position s), Y = x and Z = y of
+the complex displacement z = x + jy, Z up.  Sections are cylinders (square
+ones boxes) of their true size; a disc is a thin cylinder of the radius a
+uniform thin disc of its mass and polar moment would have, R = sqrt(2 Ip / m),
+and the thickness steel of that radius would need (at least 1 % of the shaft
+length).
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import rerun as rr
+
+from ..model import Rotor
+from .names import ROTOR
+from .writer import RunLog
+
+SHAFT_COLOUR = (160, 160, 160, 110)
+DISC_COLOUR = (120, 140, 170, 90)
+SUPPORT_COLOUR = (200, 200, 80)
+STEEL = 7850.0
+ALONG_X = rr.RotationAxisAngle(axis=[0.0, 1.0, 0.0], degrees=90.0)
+
+
+def disc_size(mass: float, ip: float, length: float) -> tuple[float, float]:
+    """(radius, thickness) in m drawn for a disc (see the module docstring)."""
+    radius = math.sqrt(2 * ip / mass) if mass > 0 and ip > 0 else 0.05 * length
+    thickness = mass / (STEEL * math.pi * radius**2) if mass > 0 else 0.0
+    return radius, max(thickness, 0.01 * length)
+
+
+def log_rotor(log: RunLog, rotor: Rotor) -> None:
+    """Shaft, discs and supports of ``rotor`` (static)."""
+    rec = log.rec
+    rec.log(ROTOR, rr.ViewCoordinates.RIGHT_HAND_Z_UP, static=True)
+    edges = np.concatenate([[0.0], np.cumsum([s.length for s in rotor.sections])])
+    round_ = [(i, s) for i, s in enumerate(rotor.sections) if s.side is None]
+    square = [(i, s) for i, s in enumerate(rotor.sections) if s.side is not None]
+    if round_:
+        rec.log(f"{ROTOR}/shaft", rr.Cylinders3D(
+            lengths=[s.length for _, s in round_], radii=[s.diameter / 2 for _, s in round_],
+            centers=[[(edges[i] + edges[i + 1]) / 2, 0.0, 0.0] for i, _ in round_],
+            rotation_axis_angles=[ALONG_X] * len(round_), colors=[SHAFT_COLOUR],
+            labels=[f"section {i + 1}: d = {s.diameter * 1e3:g} mm" for i, s in round_], show_labels=False),
+            static=True)
+    if square:
+        rec.log(f"{ROTOR}/shaft_square", rr.Boxes3D(
+            sizes=[[s.length, s.side, s.side] for _, s in square],
+            centers=[[(edges[i] + edges[i + 1]) / 2, 0.0, 0.0] for i, _ in square], colors=[SHAFT_COLOUR],
+            labels=[f"section {i + 1}: side {s.side * 1e3:g} mm" for i, s in square], show_labels=False),
+            static=True)
+    if rotor.discs:
+        sizes = [disc_size(d.mass, d.Ip, rotor.length) for d in rotor.discs]
+        rec.log(f"{ROTOR}/discs", rr.Cylinders3D(
+            lengths=[t for _, t in sizes], radii=[r for r, _ in sizes],
+            centers=[[d.at, 0.0, 0.0] for d in rotor.discs], rotation_axis_angles=[ALONG_X] * len(sizes),
+            colors=[DISC_COLOUR], labels=[f"disc {i}: {d.mass:g} kg" for i, d in enumerate(rotor.discs, 1)]),
+            static=True)
+    if rotor.supports:
+        reach = 0.5 * max(s.diameter or s.side for s in rotor.sections)
+        rec.log(f"{ROTOR}/supports", rr.Arrows3D(
+            origins=[[s.at, 0.0, -reach - 0.04 * rotor.length] for s in rotor.supports],
+            vectors=[[0.0, 0.0, 0.04 * rotor.length]] * len(rotor.supports), colors=[SUPPORT_COLOUR],
+            labels=[s.type if s.type == "pinned" else f"spring k = {s.k:g} N/m" for s in rotor.supports]),
+            static=True)
+    log.layout.has_rotor = True

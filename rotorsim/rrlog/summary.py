@@ -1,0 +1,91 @@
+"""Critical speeds and verdicts: static values for machines, a table and a text for people, events.
+
+- ``critical`` (static): the predicted forward and backward critical speeds.
+- ``checks/check<i>`` (static, ``verify``): one verification check, its
+  prediction, the peaks the run-ups found, the verdict, and the names of its
+  two runs; ``checks`` (static): the report's settings and overall verdict.
+- ``summary/table``: the same as a markdown table; ``summary/report``: the
+  report as the command printed it.
+
+A verification report is read through its attributes (``checks``, each
+with ``mode``, ``ratio``, ``predicted`` ... ``plan`` and ``runs``); rotorsim
+never imports the verification package.
+"""
+from __future__ import annotations
+
+import numpy as np
+import rerun as rr
+
+from ..campbell import CriticalSpeeds
+from .charts import DOWN, UP
+from .diagrams import log_amplitude_chart
+from .names import CHECKS
+from .runs import relabel
+from .writer import RunLog
+
+CHECK_FIELDS = ("mode", "ratio", "direction", "predicted", "damping_ratio", "expected", "observed_up",
+                "observed_down", "observed", "error_pct", "passed", "tolerance_pct", "at")
+PLAN_FIELDS = ("low", "high", "rate", "dt", "sweep_shift")
+REPORT_FIELDS = ("rotor", "scheme", "reference", "engine", "tolerance_pct", "passed", "wall_time")
+
+
+def log_critical_speeds(log: RunLog, critical: CriticalSpeeds) -> None:
+    log.rec.log("critical", rr.AnyValues(forward=np.asarray(critical.forward, dtype=float),
+                                         backward=np.asarray(critical.backward, dtype=float)), static=True)
+
+
+def runup_table(critical: CriticalSpeeds, peaks) -> str:
+    """Markdown: predicted critical speeds, then the peaks [(node, at, speed, amplitude)] the run found."""
+    rows = ["| mode | forward (rad/s) | backward (rad/s) |", "|---:|---:|---:|"]
+    for k in range(max(len(critical.forward), len(critical.backward))):
+        f = f"{critical.forward[k]:.2f}" if k < len(critical.forward) else ""
+        b = f"{critical.backward[k]:.2f}" if k < len(critical.backward) else ""
+        rows.append(f"| {k + 1} | {f} | {b} |")
+    rows += ["", "| node | at (m) | peak speed (rad/s) | peak abs(z) (mm) |", "|---:|---:|---:|---:|"]
+    rows += [f"| {n} | {at:g} | {w:.2f} | {a * 1e3:.4g} |" for n, at, w, a in peaks]
+    return "\n".join(rows)
+
+
+def verification_table(report) -> str:
+    rows = ["| mode | n | direction | predicted | zeta % | expected | run-up | run-down | observed | error % "
+            "| verdict |", "|---:|---:|---|---:|---:|---:|---:|---:|---:|---:|---|"]
+    for c in report.checks:
+        rows.append(f"| {c.mode} | {c.ratio:+g} | {c.direction} | {c.predicted:.2f} | {100 * c.damping_ratio:.3f} "
+                    f"| {c.expected:.2f} | {c.observed_up:.2f} | {c.observed_down:.2f} | {c.observed:.2f} "
+                    f"| {c.error_pct:+.3f} | {'pass' if c.passed else '**FAIL**'} |")
+    verdict = "all checks pass" if report.passed else "some checks FAIL"
+    return "\n".join(rows + ["", f"**{verdict}** (tolerance {report.tolerance_pct:g} %, speeds in rad/s)"])
+
+
+def _check_values(check, up: str, down: str) -> dict:
+    values = {f: getattr(check, f) for f in CHECK_FIELDS}
+    values.update({f"plan_{f}": getattr(check.plan, f) for f in PLAN_FIELDS})
+    values.update(passed=bool(check.passed), up_run=up, down_run=down)
+    return {k: (float(v) if isinstance(v, (float, np.floating)) else v) for k, v in values.items()}
+
+
+def log_verification(log: RunLog, report, run_names: dict) -> None:
+    """Checks, verdict events, an amplitude chart per check, the table.  ``run_names`` maps
+    ``id(result)`` of each logged run to its name under ``runs/``."""
+    rec = log.rec
+    for i, check in enumerate(report.checks, 1):
+        up, down = check.runs
+        names = run_names.get(id(up), ""), run_names.get(id(down), "")
+        rec.log(f"{CHECKS}/check{i}", rr.AnyValues(**_check_values(check, *names)), static=True)
+        title = f"mode {check.mode}, n = {check.ratio:+g}"
+        for run, direction in zip(names, ("up", "down")):
+            if run:
+                relabel(log, run, f"{title} {direction} ({run})")
+        node = int(up.nodes[0])
+        log_amplitude_chart(log, f"amplitude_check{i}", f"|z| vs spin speed: {title}",
+                            [("run-up", up, node, UP), ("run-down", down, node, DOWN)],
+                            [(check.predicted, f"predicted {check.predicted:.2f}"),
+                             (check.expected, f"expected peak {check.expected:.2f}")])
+        verdict = "passed" if check.passed else "FAILED"
+        log.event(f"check {title} {verdict}: observed {check.observed:.2f} rad/s (up {check.observed_up:.2f}, "
+                  f"down {check.observed_down:.2f}), expected {check.expected:.2f}, error {check.error_pct:+.3f} % "
+                  f"(tolerance {check.tolerance_pct:g} %)", level="INFO" if check.passed else "ERROR",
+                  time=float(down.t[-1]), speed=float(down.speed[-1]))
+    rec.log(CHECKS, rr.AnyValues(**{f: getattr(report, f) for f in REPORT_FIELDS}, checks=len(report.checks)),
+            static=True)
+    log.document("table", "critical speeds: predicted vs observed", verification_table(report))

@@ -15,6 +15,7 @@ from .common import UsageError, add_rotor_args, finite_float, load_model, print_
 from .engines import ENGINES, engine_function
 from ..responsefile import write_response
 from .progress import ProgressBar
+from .runlogs import Session, add_log_args
 
 EXCITATIONS = "unbalance|backward|ratio:N"
 
@@ -39,6 +40,7 @@ def register(sub) -> None:
     p.add_argument("--dt", type=finite_float, help="time step (s; default: omega h = 0.03 at the top speed)")
     p.add_argument("--engine", choices=ENGINES, default=ENGINES[0], help=f"simulator (default: {ENGINES[0]})")
     p.add_argument("--out", metavar="FILE", help="write the response (.csv or .npz)")
+    add_log_args(p)
     p.set_defaults(run=run_runup)
 
     p = sub.add_parser("verify", help="check the predicted critical speeds by run-ups in time")
@@ -52,6 +54,7 @@ def register(sub) -> None:
                    help="allowed |error| in %% (default: 0.5)")
     p.add_argument("--node", type=finite_float, metavar="AT", help="excitation position (m; default: per mode)")
     p.add_argument("--engine", choices=ENGINES, default=ENGINES[0], help=f"simulator (default: {ENGINES[0]})")
+    add_log_args(p)
     p.set_defaults(run=run_verify)
 
 
@@ -125,13 +128,15 @@ def run_runup(args) -> int:
         raise UsageError(f"--out {out}: choose a .csv or .npz file")
     if out is not None and not out.parent.is_dir():
         raise UsageError(f"--out {out}: folder {out.parent} does not exist")
-    simulate = engine_function(args.engine)
     start = time.perf_counter()
-    try:
-        with ProgressBar("run-up") as bar:
-            result = simulate(model, profile, [excitation], dt, progress=bar.update)
-    except TransientError as err:
-        raise UsageError(str(err)) from None
+    with Session(args, "runup", rotor, {"engine": args.engine, "excitation": args.excitation}) as logs:
+        simulate = logs.engine(engine_function(args.engine))
+        try:
+            with ProgressBar("run-up") as bar:
+                result = simulate(model, profile, [excitation], dt, progress=bar.update)
+        except TransientError as err:
+            raise UsageError(str(err)) from None
+        logs.record_runup(model, result, excitation, node)
     wall = time.perf_counter() - start
     if out is not None:
         write_response(result, out)
@@ -140,7 +145,7 @@ def run_runup(args) -> int:
                "excitation": args.excitation, "node_at": float(model.node_positions[node]),
                "duration": profile.duration, "dt": dt, "steps": len(result.t) - 1,
                "peak_amplitude": a_pk, "peak_speed": w_pk, "peak_time": t_pk, "wall_time": wall,
-               "out": str(out) if out else None,
+               "out": str(out) if out else None, "log": logs.written, "figures": [str(f) for f in logs.figures],
                "nodes": [{"at": float(p), "peak_amplitude": float(result.amplitude(n).max()),
                           "peak_speed": result.peak(n)[1]} for n, p in zip(result.nodes, result.positions)]}
     if args.json:
@@ -151,7 +156,15 @@ def run_runup(args) -> int:
     print(f"  peak |z| = {a_pk:.4g} m at spin speed {w_pk:.2f} rad/s (t = {t_pk:.3f} s)")
     if out is not None:
         print(f"  response written to {out}")
+    _print_outputs(logs)
     return 0
+
+
+def _print_outputs(logs) -> None:
+    if logs.written:
+        print(f"  log written to {logs.written}")
+    for figure in logs.figures:
+        print(f"  figure written to {figure}")
 
 
 def run_verify(args) -> int:
@@ -164,16 +177,19 @@ def run_verify(args) -> int:
         raise UsageError(f"--tolerance must be > 0, got {args.tolerance}")
     if any(n == 0 for n in args.ratios):
         raise UsageError("--ratios: 0 has no critical speed (it is the non-rotating case)")
-    try:
-        with ProgressBar("verify") as bar:
-            report = verify(rotor, args.scheme, args.modes, args.ratios, args.reference, args.tolerance,
-                            engine=engine_function(args.engine), engine_name=args.engine, node=args.node,
-                            progress=lambda label, done, total: bar.update(done, total, label))
-    except VerificationError as err:
-        raise UsageError(f"{args.rotor}: {err}") from None
+    with Session(args, "verify", rotor, {"engine": args.engine, "reference": args.reference}) as logs:
+        try:
+            with ProgressBar("verify") as bar:
+                report = verify(rotor, args.scheme, args.modes, args.ratios, args.reference, args.tolerance,
+                                engine=logs.engine(engine_function(args.engine)), engine_name=args.engine,
+                                node=args.node, progress=lambda label, done, total: bar.update(done, total, label))
+        except VerificationError as err:
+            raise UsageError(f"{args.rotor}: {err}") from None
+        logs.record_verification(report, format_report(report), args.modes)
     if args.json:
-        print_json(report.to_dict())
+        print_json({**report.to_dict(), "log": logs.written, "figures": [str(f) for f in logs.figures]})
     else:
         print(format_report(report))
+        _print_outputs(logs)
     sys.stdout.flush()
     return 0 if report.passed else 1

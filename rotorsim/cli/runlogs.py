@@ -1,0 +1,163 @@
+"""``--log FILE``, ``--no-log`` and ``--plot`` of ``runup`` and ``verify``: one recording per run.
+
+The default file is ``logs/<rotor>-<command>-<UTC timestamp>.rrd`` (``<rotor>``
+is the rotor file's name, slugified), in the working directory.  With
+``--plot`` the matplotlib figures go beside it: ``<stem>-amplitude.png``,
+``<stem>-orbit.png`` and ``<stem>-campbell.png``.  A session is a context
+manager.  The recording is opened when the first simulation starts (bad input
+found before that writes nothing); leaving the session, also through an error
+or Ctrl-C, finalizes it.
+"""
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import numpy as np
+
+from ..assembly import Model, assemble
+from ..campbell import campbell, critical_speeds
+from ..eigen import RatioSolver
+from .common import UsageError
+
+LOG_FOLDER = "logs"
+#: Whole-shaft snapshots kept per run for the 3D deflected shape.
+SNAPSHOTS = 200
+MODES = 4
+
+
+def _rrlog():
+    from .. import rrlog    # rerun loads only when a command logs, not for every command
+    return rrlog
+
+
+def add_log_args(parser) -> None:
+    where = parser.add_mutually_exclusive_group()
+    where.add_argument("--log", metavar="FILE.rrd",
+                       help="Rerun recording of the run (default: logs/<rotor>-<command>-<UTC time>.rrd)")
+    where.add_argument("--no-log", action="store_true", help="write no recording")
+    parser.add_argument("--plot", action="store_true",
+                        help="also write matplotlib figures (amplitude, orbit, Campbell) beside the log")
+
+
+def _target(args, command: str) -> tuple[Path, str, str]:
+    """(path, rotor slug, stamp) of the recording this run writes."""
+    rrlog = _rrlog()
+    rotor_slug, stamp = rrlog.slug(Path(args.rotor).stem), rrlog.utc_stamp()
+    if args.log:
+        path = Path(args.log)
+        if path.suffix != ".rrd":
+            raise UsageError(f"--log {path}: choose a .rrd file")
+        if not path.parent.is_dir():
+            raise UsageError(f"--log {path}: folder {path.parent} does not exist")
+        return path, rotor_slug, stamp
+    return rrlog.default_path(LOG_FOLDER, rotor_slug, command, stamp), rotor_slug, stamp
+
+
+class Session:
+    """The recording (or none, with ``--no-log``) and the figures of one command."""
+
+    def __init__(self, args, command: str, rotor, info: dict):
+        self.args, self.rotor, self.command = args, rotor, command
+        self.path, self._slug, self._stamp = _target(args, command)
+        arguments = {k: v for k, v in vars(args).items() if k != "run"}
+        self.info = {"rotor": rotor.name, "rotor_file": str(args.rotor), "scheme": args.scheme,
+                     "arguments": json.dumps(arguments, default=str), **info}
+        self.figures: list[Path] = []
+        self.log = None
+        self._names: dict[int, str] = {}
+
+    def _open(self) -> None:
+        if self.log is None and not self.args.no_log:
+            rrlog = _rrlog()
+            self.path.parent.mkdir(exist_ok=True)
+            self.log = rrlog.RunLog(self.path, self.command, self._slug, self._stamp, self.info)
+            rrlog.log_rotor(self.log, self.rotor)
+
+    @property
+    def written(self) -> str | None:
+        return str(self.path) if self.log is not None else None
+
+    def __enter__(self) -> "Session":
+        return self
+
+    def __exit__(self, *exc) -> bool:
+        return self.log.__exit__(*exc) if self.log is not None else False
+
+    def engine(self, simulate):
+        """``simulate`` keeping shaft snapshots, logging each run as it ends (``runs/run<k>``)."""
+        def run(model: Model, profile, excitations, dt, **options):
+            self._open()
+            options.setdefault("snapshots", SNAPSHOTS)
+            result = simulate(model, profile, excitations, dt, **options)
+            if self.log is not None:
+                rrlog = _rrlog()
+                name = f"run{len(self._names) + 1}"
+                label = f"{name}: {profile.omega[0]:.1f} to {profile.omega[-1]:.1f} rad/s"
+                rrlog.log_runup(self.log, name, label, result, model.rotor, excitations[0].ratio)
+                self._names[id(result)] = name
+            return result
+        return run
+
+    def _campbell(self, model: Model, modes: int, max_speed: float | None):
+        return campbell(model, modes, max_speed if max_speed and max_speed > 0 else None)
+
+    def record_runup(self, model: Model, result, excitation, node: int) -> None:
+        """Critical speeds, Campbell diagram, amplitude chart, table (and figures with --plot)."""
+        if self.log is None and not self.args.plot:
+            return
+        modes = min(MODES, max(1, model.n_dof - 2))
+        crit = critical_speeds(model, modes)
+        marks = _marks(model, excitation.ratio, crit, modes)
+        diagram = self._campbell(model, modes, 1.25 * float(np.max(result.speed)))
+        peaks = [(n, at, result.peak(n)[1], result.peak(n)[2]) for n, at in zip(result.nodes, result.positions)]
+        if self.log is not None:
+            rrlog = _rrlog()
+            rrlog.log_critical_speeds(self.log, crit)
+            rrlog.log_amplitude_chart(self.log, "amplitude", "|z| vs spin speed",
+                                      [(self.args.excitation, result, node, (31, 119, 180))], marks)
+            rrlog.log_campbell(self.log, diagram)
+            self.log.document("table", "critical speeds and peaks", rrlog.runup_table(crit, peaks))
+        if self.args.plot:
+            title = f"{self.args.excitation}: {result.speed[0]:.1f} to {result.speed[-1]:.1f} rad/s"
+            self._figures([(title, [(self.args.excitation, result, node)], marks)],
+                          [("orbit at the peak", result, node)], diagram)
+
+    def record_verification(self, report, text: str, modes: int) -> None:
+        """Checks, verdict events, amplitude charts, Campbell diagram, tables (figures with --plot)."""
+        if self.log is None and not self.args.plot:
+            return
+        diagram = self._campbell(assemble(self.rotor, self.args.scheme), modes, None)
+        if self.log is not None:
+            rrlog = _rrlog()
+            rrlog.log_verification(self.log, report, self._names)
+            rrlog.log_critical_speeds(self.log, diagram.critical)
+            rrlog.log_campbell(self.log, diagram)
+            self.log.document("report", "report", f"```\n{text}\n```")
+        if self.args.plot:
+            panels, orbits = [], []
+            for c in report.checks:
+                title, (up, down) = f"mode {c.mode}, n = {c.ratio:+g}", c.runs
+                node = int(up.nodes[0])
+                panels.append((title, [("run-up", up, node), ("run-down", down, node)],
+                               [(c.predicted, "predicted"), (c.expected, "expected peak")]))
+                orbits.append((f"{title}, run-up", up, node))
+            self._figures(panels, orbits, diagram)
+
+    def _figures(self, panels, orbits, diagram) -> None:
+        from ..plots import amplitude_figure, campbell_figure, orbit_figure, save_figure
+        stem = self.path.with_suffix("")
+        stem.parent.mkdir(exist_ok=True)
+        for kind, fig in (("amplitude", amplitude_figure(panels)), ("orbit", orbit_figure(orbits)),
+                          ("campbell", campbell_figure(diagram))):
+            self.figures.append(save_figure(fig, f"{stem}-{kind}.png"))
+
+
+def _marks(model: Model, ratio: float, crit, modes: int) -> list[tuple[float, str]]:
+    """The predicted critical spin speeds the excitation of ``ratio`` drives, as (speed, label)."""
+    if ratio == 1:
+        return [(w, f"F{k} {w:.1f}") for k, w in enumerate(crit.forward, 1)]
+    if ratio == -1:
+        return [(w, f"B{k} {w:.1f}") for k, w in enumerate(crit.backward, 1)]
+    speeds = abs(ratio) * RatioSolver(model).solve(float(ratio), modes).speeds
+    return [(w, f"n={ratio:+g} {k}: {w:.1f}") for k, w in enumerate(speeds, 1)]

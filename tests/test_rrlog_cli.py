@@ -1,0 +1,131 @@
+"""`runup` and `verify` write one recording per run: default path, --log, --no-log, --plot, and a
+file that is finalized (footer written, `rerun rrd verify` exit 0) also when the run fails or is
+interrupted with Ctrl-C."""
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+
+from rotorsim import rrlog
+from rotorsim.cli import main, time_cmds
+
+ROOT = Path(__file__).resolve().parents[1]
+CASE = str(ROOT / "verification/cases/ganguly2016-ex2-damped.toml")
+SHORT_RUNUP = ["runup", CASE, "--from", "300", "--to", "320", "--rate", "40", "--engine", "python"]
+
+
+def rrd_verify(path) -> subprocess.CompletedProcess:
+    return subprocess.run([sys.executable, "-m", "rerun", "rrd", "verify", str(path)],
+                          capture_output=True, text=True, timeout=120)
+
+
+def test_runup_writes_default_log_in_logs(tmp_path, monkeypatch, capsys):
+    monkeypatch.chdir(tmp_path)
+    assert main(SHORT_RUNUP + ["--json"]) == 0
+    doc = json.loads(capsys.readouterr().out)
+    logs = list((tmp_path / "logs").glob("*.rrd"))
+    assert len(logs) == 1 and doc["log"] == f"logs/{logs[0].name}"
+    stem = logs[0].stem
+    assert stem.startswith("ganguly2016-ex2-damped-runup-") and stem.endswith("Z") and len(stem) == 45
+    rec = rrlog.open_recording(logs[0])
+    assert rec.recording_id == stem and rec.application_id == "rotorsim"
+    info = rec.static("run/info")
+    assert info["status"] == ["completed"] and info["command"] == ["runup"]
+    assert rec.series("runs/run1/speed").values[-1] == 320.0
+    assert rrd_verify(logs[0]).returncode == 0
+
+
+def test_no_log_writes_nothing(tmp_path, monkeypatch, capsys):
+    monkeypatch.chdir(tmp_path)
+    assert main(SHORT_RUNUP + ["--no-log", "--json"]) == 0
+    assert json.loads(capsys.readouterr().out)["log"] is None
+    assert not (tmp_path / "logs").exists()
+
+
+def test_log_and_no_log_exclude_each_other(tmp_path, capsys):
+    assert main(SHORT_RUNUP + ["--no-log", "--log", str(tmp_path / "a.rrd")]) == 2
+    assert "not allowed with" in capsys.readouterr().err
+
+
+def test_log_must_be_rrd_in_an_existing_folder(tmp_path, capsys):
+    assert main(SHORT_RUNUP + ["--log", str(tmp_path / "a.csv")]) == 2
+    assert "choose a .rrd file" in capsys.readouterr().err
+    assert main(SHORT_RUNUP + ["--log", str(tmp_path / "nope" / "a.rrd")]) == 2
+    assert "does not exist" in capsys.readouterr().err
+
+
+def test_plot_writes_three_figures_beside_the_log(tmp_path, capsys):
+    log = tmp_path / "run.rrd"
+    assert main(SHORT_RUNUP + ["--log", str(log), "--plot", "--json"]) == 0
+    doc = json.loads(capsys.readouterr().out)
+    names = sorted(Path(f).name for f in doc["figures"])
+    assert names == ["run-amplitude.png", "run-campbell.png", "run-orbit.png"]
+    for name in names:
+        assert (tmp_path / name).read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def test_bad_input_before_the_run_writes_no_log(tmp_path, monkeypatch, capsys):
+    """An undamped rotor is refused by the verifier before anything is simulated: no file."""
+    monkeypatch.chdir(tmp_path)
+    undamped = str(ROOT / "verification/cases/ganguly2016-ex2-m12.toml")
+    assert main(["verify", undamped, "--modes", "1", "--ratios", "1", "--engine", "python"]) == 2
+    assert "no damping" in capsys.readouterr().err
+    assert not list(tmp_path.glob("logs/*.rrd"))
+
+
+def test_failure_during_verify_leaves_a_finalized_log(tmp_path, monkeypatch):
+    """The engine fails in the second run: the first run is in the file, the status is 'failed',
+    the error is an event, and the footer is there."""
+    from rotorsim.transient import simulate
+    calls = []
+
+    def failing(*args, **kwargs):
+        calls.append(1)
+        if len(calls) == 2:
+            raise RuntimeError("engine broke")
+        return simulate(*args, **kwargs)
+
+    monkeypatch.setattr(time_cmds, "engine_function", lambda name: failing)
+    log = tmp_path / "failed.rrd"
+    with pytest.raises(RuntimeError, match="engine broke"):
+        main(["verify", CASE, "--modes", "1", "--ratios", "1", "--log", str(log)])
+    assert rrd_verify(log).returncode == 0
+    rec = rrlog.open_recording(log)
+    assert rec.static("run/info")["status"] == ["failed"]
+    assert rec.runs() == ["run1"] and len(rec.series("runs/run1/speed")) > 1000
+    assert rec.events()[-1][1:] == ("ERROR", "run failed: RuntimeError: engine broke")
+
+
+def test_ctrl_c_during_a_run_leaves_a_finalized_log(tmp_path):
+    """A real process gets SIGINT while it integrates a 30 s run-up: exit 130, `rerun rrd verify`
+    exit 0, and the recording reads back with status 'interrupted'."""
+    log = tmp_path / "interrupted.rrd"
+    env = {**os.environ, "PYTHONPATH": str(ROOT)}
+    argv = [sys.executable, "-m", "rotorsim.cli", "runup", CASE, "--from", "280", "--to", "340", "--rate", "2",
+            "--engine", "python", "--log", str(log)]
+    proc = subprocess.Popen(argv, cwd=tmp_path, env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    try:
+        deadline = time.monotonic() + 60
+        while not (log.exists() and log.stat().st_size > 0) and time.monotonic() < deadline:
+            assert proc.poll() is None, proc.communicate()
+            time.sleep(0.05)
+        time.sleep(0.5)
+        assert proc.poll() is None, "the run ended before it could be interrupted"
+        proc.send_signal(signal.SIGINT)
+        out, err = proc.communicate(timeout=60)
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+    assert proc.returncode == 130, err
+    assert "rotorsim: interrupted" in err
+    check = rrd_verify(log)
+    assert check.returncode == 0, check.stderr
+    rec = rrlog.open_recording(log)
+    assert rec.static("run/info")["status"] == ["interrupted"]
+    assert rec.events()[-1][1:] == ("WARN", "run interrupted (Ctrl-C)")
+    assert rec.static("rotor/shaft")

@@ -10,10 +10,10 @@ import argparse
 import sys
 
 from ..model import RotorInputError
-from . import eigen_cmds, time_cmds
+from . import eigen_cmds, inspect_cmds, time_cmds
 from .common import UsageError
 
-COMMAND_MODULES = (eigen_cmds, time_cmds)
+COMMAND_MODULES = (eigen_cmds, time_cmds, inspect_cmds)
 
 
 class _Parser(argparse.ArgumentParser):

@@ -1,0 +1,122 @@
+"""``rotorsim inspect FILE.rrd``: what a run log holds, and its peaks and verdict recomputed from it.
+
+The peak speeds are found again in the logged series (every sample of spin
+speed and z = x + jy) and, for ``verify``, each check is rebuilt from its
+logged prediction and plan and judged by the verifier's own rule.  Exit
+status 0 when the recomputation equals what the run reported, 1 when it
+does not, 2 when the file cannot be read.
+"""
+from __future__ import annotations
+
+from pathlib import Path
+
+from .common import UsageError, print_json
+
+CHECK_KEYS = ("observed_up", "observed_down", "observed", "error_pct", "pass")
+
+
+def register(sub) -> None:
+    p = sub.add_parser("inspect", help="what a run log (.rrd) holds; its peaks and verdict recomputed from it")
+    p.add_argument("file", metavar="FILE.rrd", help="a recording written by runup or verify")
+    p.add_argument("--json", action="store_true", help="machine-readable output on stdout")
+    p.set_defaults(run=run_inspect)
+
+
+def _one(values: dict, key: str):
+    value = values[key]
+    return value[0] if isinstance(value, list) and len(value) == 1 else value
+
+
+def _contents(recording, path: Path) -> dict:
+    info = recording.static("run/info")
+    return {"file": str(path), "size_bytes": path.stat().st_size, "application_id": recording.application_id,
+            "recording_id": recording.recording_id,
+            **{k: _one(info, k) for k in ("command", "rotor", "rotor_file", "scheme", "engine", "status", "arguments")
+               if k in info},
+            "timelines": recording.timelines(),
+            "series": [{"name": n, "samples": rows} for n, rows in recording.entities().items() if rows],
+            "runs": recording.runs(), "events": len(recording.events())}
+
+
+def _runup_peaks(recording) -> tuple[list, bool]:
+    rows, agrees = [], True
+    for name in recording.runs():
+        result = recording.runup(name)
+        reported = recording.static(f"runs/{name}/info")["peak_speeds"]
+        for node, at, logged in zip(result.nodes.tolist(), result.positions.tolist(), reported):
+            t_pk, w_pk, a_pk = result.peak(node)
+            rows.append({"run": name, "node": node, "at": at, "peak_speed": w_pk, "peak_amplitude": a_pk,
+                         "peak_time": t_pk, "reported_peak_speed": logged, "agrees": w_pk == logged})
+            agrees &= w_pk == logged
+    return rows, agrees
+
+
+def _verification(recording):
+    """(recomputed report as a dict, the reported values, whether they agree, the recomputed Report)."""
+    from verification.agreement import Check, Report
+    from verification.sweep import SweepPlan
+
+    summary = recording.static("checks")
+    checks, reported = [], []
+    for i in range(1, int(_one(summary, "checks")) + 1):
+        logged = recording.static(f"checks/check{i}")
+        v = {k: _one(logged, k) for k in logged}
+        up, down = recording.runup(v["up_run"]), recording.runup(v["down_run"])
+        node = int(up.nodes[0])
+        plan = SweepPlan(v["plan_low"], v["plan_high"], v["plan_rate"], v["plan_dt"], v["plan_sweep_shift"])
+        checks.append(Check(int(v["mode"]), v["ratio"], v["predicted"], v["damping_ratio"], v["expected"],
+                            up.peak(node)[1], down.peak(node)[1], v["tolerance_pct"], v["at"], plan, (up, down)))
+        reported.append({"observed_up": v["observed_up"], "observed_down": v["observed_down"],
+                         "observed": v["observed"], "error_pct": v["error_pct"], "pass": v["passed"]})
+    report = Report(_one(summary, "rotor"), _one(summary, "scheme"), _one(summary, "reference"),
+                    _one(summary, "engine"), _one(summary, "tolerance_pct"), tuple(checks), _one(summary, "wall_time"))
+    recomputed = report.to_dict()
+    agrees = bool(recomputed["pass"] == _one(summary, "passed")) and all(
+        c[k] == r[k] for c, r in zip(recomputed["checks"], reported) for k in CHECK_KEYS)
+    return recomputed, {"pass": _one(summary, "passed"), "checks": reported}, agrees, report
+
+
+def run_inspect(args) -> int:
+    from ..rrlog import RecordingError, open_recording
+    path = Path(args.file)
+    try:
+        recording = open_recording(path)
+        doc = _contents(recording, path)
+    except RecordingError as err:
+        raise UsageError(str(err)) from None
+    except KeyError:
+        raise UsageError(f"{path}: not a rotorsim run log (no run/info)") from None
+    agrees, report = True, None
+    if doc.get("command") == "verify" and "checks" in recording.entities():
+        doc["recomputed"], doc["reported"], agrees, report = _verification(recording)
+    elif doc.get("command") == "runup" and doc["runs"]:
+        doc["peaks"], agrees = _runup_peaks(recording)
+    doc["agrees"] = agrees
+    if args.json:
+        print_json(doc)
+    else:
+        _print(doc, report)
+    return 0 if agrees else 1
+
+
+def _print(doc: dict, report) -> None:
+    print(f"{doc['file']} ({doc['size_bytes'] / 1e6:.2f} MB): application {doc['application_id']}, "
+          f"recording {doc['recording_id']}")
+    print(f"  {doc.get('command', '?')} of {doc.get('rotor', '?')} ({doc.get('scheme', '?')}, "
+          f"{doc.get('engine', '?')}): {doc.get('status', '?')}; {doc['events']} events")
+    print(f"  timelines: {', '.join(doc['timelines']) or '(none)'}")
+    width = max([len(s["name"]) for s in doc["series"]], default=0)
+    print("  series (samples):")
+    for s in doc["series"]:
+        print(f"    {s['name']:<{width}}  {s['samples']}")
+    for p in doc.get("peaks", []):
+        print(f"  {p['run']} node {p['node']} ({p['at']:g} m): peak |z| = {p['peak_amplitude']:.4g} m at "
+              f"{p['peak_speed']:.2f} rad/s (reported {p['reported_peak_speed']:.2f})")
+    if report is not None:
+        from verification import format_report
+        print("  recomputed from the logged series:")
+        print("\n".join("    " + line for line in format_report(report).splitlines()))
+    if "peaks" in doc or report is not None:
+        print("  the same as the run reported" if doc["agrees"] else "  DIFFERENT from what the run reported")
+    else:
+        print("  nothing to recompute (no completed run in the recording)")

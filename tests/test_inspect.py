@@ -1,0 +1,108 @@
+"""`rotorsim inspect FILE.rrd` recomputes the peak speeds and the verdict from the logged series
+alone and gets exactly what the run reported (reference: the run's own --json output)."""
+import contextlib
+import io
+import json
+from pathlib import Path
+
+import pytest
+import rerun as rr
+from rerun.chunk import RrdReader
+
+from rotorsim import rrlog
+from rotorsim.cli import main
+
+ROOT = Path(__file__).resolve().parents[1]
+CASE = str(ROOT / "verification/cases/ganguly2016-ex2-damped.toml")
+
+
+def _run(capsys, *argv):
+    code = main(list(argv))
+    out, err = capsys.readouterr()
+    return code, out, err
+
+
+@pytest.fixture(scope="module")
+def verify_run(tmp_path_factory):
+    """`verify --modes 1 --ratios 1` (two run-ups of about 40,000 samples each) and its --json."""
+    log = tmp_path_factory.mktemp("inspect") / "verify.rrd"
+    out = io.StringIO()     # capsys is function-scoped
+    with contextlib.redirect_stdout(out):
+        code = main(["verify", CASE, "--modes", "1", "--ratios", "1", "--engine", "python", "--json",
+                     "--log", str(log)])
+    return code, json.loads(out.getvalue()), log
+
+
+def test_inspect_recomputes_the_verdict_exactly(verify_run, capsys):
+    code, reported, log = verify_run
+    assert code == 0 and reported["log"] == str(log)
+    code, out, _ = _run(capsys, "inspect", str(log), "--json")
+    doc = json.loads(out)
+    assert code == 0 and doc["agrees"] is True
+    assert doc["command"] == "verify" and doc["status"] == "completed" and doc["rotor"] == reported["rotor"]
+    assert doc["recomputed"]["pass"] == reported["pass"] is True
+    assert len(doc["recomputed"]["checks"]) == len(reported["checks"]) == 1
+    for again, then in zip(doc["recomputed"]["checks"], reported["checks"]):
+        for key in ("observed_up", "observed_down", "observed", "error_pct", "pass", "predicted", "expected_peak",
+                    "damping_ratio", "window", "rate", "dt"):
+            assert again[key] == then[key], key
+
+
+def test_inspect_lists_the_series_and_their_samples(verify_run, capsys):
+    _, reported, log = verify_run
+    code, out, _ = _run(capsys, "inspect", str(log), "--json")
+    doc = json.loads(out)
+    series = {s["name"]: s["samples"] for s in doc["series"]}
+    up = rrlog.open_recording(log).runup("run1")
+    assert series["runs/run1/speed"] == series["runs/run1/node6/amplitude"] == len(up.t) > 30_000
+    assert {"runs/run2/node6/x", "runs/run2/node6/y", "runs/run1/node6/orbit/points", "runs/run1/shape/line",
+            "events"} <= set(series)
+    assert doc["application_id"] == "rotorsim" and doc["recording_id"].startswith("ganguly2016-ex2-damped-verify-")
+    assert doc["runs"] == ["run1", "run2"] and doc["timelines"] == ["time", "spin_speed_mrad_s"]
+
+
+def test_inspect_text_output(verify_run, capsys):
+    _, _, log = verify_run
+    code, out, _ = _run(capsys, "inspect", str(log))
+    assert code == 0
+    assert "recording ganguly2016-ex2-damped-verify-" in out and "runs/run1/speed" in out
+    assert "all checks pass" in out and "the same as the run reported" in out
+
+
+def test_inspect_runup_peaks(tmp_path, capsys):
+    log = tmp_path / "runup.rrd"
+    code, out, _ = _run(capsys, "runup", CASE, "--from", "300", "--to", "320", "--rate", "40", "--engine", "python",
+                        "--json", "--log", str(log))
+    reported = json.loads(out)
+    code, out, _ = _run(capsys, "inspect", str(log), "--json")
+    doc = json.loads(out)
+    assert code == 0 and doc["agrees"] is True and doc["command"] == "runup"
+    again = {p["at"]: p["peak_speed"] for p in doc["peaks"]}
+    assert again == {n["at"]: n["peak_speed"] for n in reported["nodes"]}
+    assert reported["peak_speed"] in again.values()
+
+
+def test_inspect_a_tampered_log_disagrees(verify_run, tmp_path, capsys):
+    """Edit the reported run-up peak in a copy of the file: inspect says it differs, exit 1."""
+    _, _, log = verify_run
+    rec = rrlog.open_recording(log)
+    entry = RrdReader(log).recordings()[0]
+    copy = tmp_path / "tampered.rrd"
+    stream = rr.RecordingStream(application_id=entry.application_id, recording_id=entry.recording_id)
+    stream.save(copy)
+    stream.send_chunks(RrdReader(log).stream(store=entry))
+    stream.log("checks/check1", rr.AnyValues(observed_up=rec.static("checks/check1")["observed_up"][0] + 1.0),
+               static=True)
+    stream.flush()
+    stream.disconnect()
+    code, out, _ = _run(capsys, "inspect", str(copy), "--json")
+    assert code == 1 and json.loads(out)["agrees"] is False
+
+
+def test_inspect_errors(tmp_path, capsys):
+    code, out, err = _run(capsys, "inspect", str(tmp_path / "missing.rrd"))
+    assert code == 2 and out == "" and "no such file" in err and err.count("\n") == 1
+    bad = tmp_path / "bad.rrd"
+    bad.write_bytes(b"not a recording")
+    code, out, err = _run(capsys, "inspect", str(bad))
+    assert code == 2 and out == "" and err.startswith("rotorsim: error: ") and err.count("\n") == 1

@@ -5,6 +5,11 @@ its node's ``z``; the remaining (free) DOF keep their order, so every matrix
 is banded with half-bandwidth 3.  Assembly is vectorized (no Python loop per
 element), the matrices are ``scipy.sparse.csr_array``.
 
+:func:`stiffness_root` gives K as a product R^T R of element curvature rows
+and support rows.  Fine meshes need it: K's own entries lose the smooth
+(lowest) modes to cancellation, relative error ~ eps (L/h)^4 (up to 5e-2 at
+10,000 elements), while R keeps them to ~1e-12 (see :mod:`rotorsim.eigen`).
+
 Examples
 --------
 >>> from rotorsim.model import Material, Rotor, Section, Support
@@ -13,6 +18,9 @@ Examples
 >>> model = assemble(rotor, "consistent")
 >>> model.n_dof, model.K.shape
 (8, (8, 8))
+>>> R = stiffness_root(model).matrix()
+>>> bool(abs(R.T @ R - model.K).max() <= 1e-12 * abs(model.K).max())
+True
 """
 from __future__ import annotations
 
@@ -69,6 +77,58 @@ class Model:
         full = np.zeros((2 * self.rotor.n_nodes,) + vectors.shape[1:], dtype=vectors.dtype)
         full[self.free] = vectors
         return full[0::2], full[1::2]
+
+
+@dataclass(frozen=True, eq=False)
+class StiffnessRoot:
+    """K = R^T R, row by row: two per element, one per spring support.
+
+    Element e (nodes e, e+1, length l, bending stiffness EI) contributes its
+    mean curvature row a (psi_{e+1} - psi_e), a = sqrt(EI/l), and its linear
+    curvature row s (2 z_e + l psi_e - 2 z_{e+1} + l psi_{e+1}),
+    s = sqrt(3 EI/l^3); they vanish exactly on rigid motions.  A spring k at
+    node j adds sqrt(k) z_j; a pinned support removes the column z_j.
+
+    Attributes
+    ----------
+    l, a, s : per-element length and row scales.
+    support_nodes : node of each restraining support.
+    support_k : its stiffness, ``inf`` for a pinned support.
+    free : the model's free DOF (global indices).
+    """
+
+    l: np.ndarray
+    a: np.ndarray
+    s: np.ndarray
+    support_nodes: np.ndarray
+    support_k: np.ndarray
+    free: np.ndarray
+
+    def matrix(self) -> sp.csr_array:
+        """R on the free DOF, shape (2 n_elements + springs, n_dof)."""
+        ne = len(self.l)
+        e = np.arange(ne)
+        zero = np.zeros(ne)
+        rows = np.repeat(np.arange(2 * ne), 4)
+        cols = np.repeat(2 * e, 8) + np.tile(np.arange(4), 2 * ne)
+        vals = np.stack([np.stack([zero, -self.a, zero, self.a], axis=1),
+                         self.s[:, None] * np.stack([2 + zero, self.l, -2 + zero, self.l], axis=1)], axis=1)
+        spring = np.isfinite(self.support_k)
+        rows = np.r_[rows, 2 * ne + np.arange(spring.sum())]
+        cols = np.r_[cols, 2 * self.support_nodes[spring]]
+        vals = np.r_[vals.ravel(), np.sqrt(self.support_k[spring])]
+        full = sp.coo_array((vals, (rows, cols)), shape=(2 * ne + spring.sum(), 2 * (ne + 1))).tocsc()
+        return sp.csr_array(full[:, self.free])
+
+
+def stiffness_root(model: Model) -> StiffnessRoot:
+    """The rows whose Gram matrix R^T R is ``model.K`` (see :class:`StiffnessRoot`)."""
+    rotor = model.rotor
+    l, ei, _, _ = _element_properties(rotor)
+    held = [s for s in rotor.supports if s.restrains]
+    nodes = np.array([rotor.node_at(s.at) for s in held], dtype=np.int64)
+    k = np.array([np.inf if s.type == "pinned" else s.k for s in held])
+    return StiffnessRoot(l, np.sqrt(ei / l), np.sqrt(3 * ei / l**3), nodes, k, model.free)
 
 
 def _element_properties(rotor: Rotor) -> tuple[np.ndarray, ...]:

@@ -79,8 +79,8 @@ class SpeedCampbell:
 
 def critical_speeds(model: Model, modes: int = 4, solver: RatioSolver | None = None) -> CriticalSpeeds:
     """Forward (n = +1) and backward (n = -1) synchronous critical speeds."""
-    solver = solver or RatioSolver(model)
-    return CriticalSpeeds(solver.solve(1.0, modes).speeds, solver.solve(-1.0, modes).speeds)
+    forward, backward = (solver or RatioSolver(model)).speeds([1.0, -1.0], modes)
+    return CriticalSpeeds(forward[np.isfinite(forward)], backward[np.isfinite(backward)])
 
 
 def _padded(rows: list[np.ndarray], modes: int) -> np.ndarray:
@@ -91,7 +91,7 @@ def _padded(rows: list[np.ndarray], modes: int) -> np.ndarray:
 
 
 def _branches(solver: RatioSolver, ratios: np.ndarray, modes: int, direction: str) -> tuple[Branch, ...]:
-    whirl = _padded([solver.solve(n, modes).speeds for n in ratios], modes)
+    whirl = solver.speeds(ratios, modes)
     spin = np.abs(ratios)[:, None] * whirl
     return tuple(Branch(k + 1, direction, ratios, spin[:, k], whirl[:, k]) for k in range(modes))
 
@@ -104,8 +104,8 @@ def _ratio_grid(n_max: float, points: int, sign: float) -> np.ndarray:
 def _backward_reach(solver: RatioSolver, max_speed: float, n: float) -> float:
     """A ratio |n| at which the lowest backward branch lies beyond max_speed."""
     for _ in range(60):
-        w = solver.solve(-n, 1).speeds
-        if len(w) == 0 or n * w[0] >= max_speed:
+        w = solver.speeds([-n], 1)[0, 0]
+        if not np.isfinite(w) or n * w >= max_speed:
             return n
         n *= 2
     return n
@@ -125,7 +125,7 @@ def campbell(model: Model, modes: int = 4, max_speed: float | None = None, point
         max_speed = MAX_SPEED_MARGIN * float(np.concatenate([crit.forward, crit.backward]).max())
     if not max_speed > 0:
         raise ValueError(f"max_speed must be > 0, got {max_speed}")
-    w0 = solver.solve(0.0, 1).speeds[0]
+    w0 = solver.speeds([0.0], 1)[0, 0]
     n_fwd = 1.05 * max_speed / w0   # forward branches stiffen: omega_k(n) >= omega_1(0)
     n_bwd = _backward_reach(solver, max_speed, n_fwd)
     forward = _branches(solver, _ratio_grid(n_fwd, points, 1.0), modes, "forward")
@@ -134,8 +134,7 @@ def campbell(model: Model, modes: int = 4, max_speed: float | None = None, point
 
 
 def campbell_by_speed(model: Model, speeds, modes: int = 4) -> SpeedCampbell:
-    """Whirl speeds at each spin speed, from the quadratic problem (one K factorization)."""
-    solver = SpeedSolver(model)
-    results = [solver.solve(float(s), modes) for s in speeds]
+    """Whirl speeds at each spin speed, from the quadratic problem (K^-1 prepared once)."""
+    results = SpeedSolver(model).sweep(speeds, modes)
     return SpeedCampbell(np.asarray(speeds, dtype=float), _padded([r.forward for r in results], modes),
                          _padded([r.backward for r in results], modes))

@@ -8,10 +8,22 @@ K is positive definite once the rotor is supported, M - nG may be indefinite,
 so :class:`RatioSolver` solves the symmetric-definite pencil
 (M - nG) Z = lambda K Z, lambda = 1/omega^2, and keeps only lambda > 0: a mode
 whose lambda <= 0 has no whirl speed at that ratio and is absent from the
-result.  K is factored once, when the solver is made, and reused for every
-ratio: a dense Cholesky factor for small models, a sparse LU factor and
-ARPACK's Lanczos iteration on K^-1 (M - nG) for large ones (this is
-shift-invert about omega = 0, so the lowest whirl speeds converge first).
+result.  The lowest whirl speeds are the largest lambda, the dominant
+eigenvalues of K^-1 (M - nG) (shift-invert about omega = 0).
+
+K^-1 is never formed from K's entries: on fine meshes they lose the lowest
+modes to cancellation (relative error ~ eps (L/h)^4: 1e-7 .. 1e-6 at 1,000
+elements, 3e-3 .. 5e-2 at 10,000).  :class:`Flexibility` applies K^-1
+through the stiffness root R^T R = K of
+:func:`~rotorsim.assembly.stiffness_root` instead, by integrating along the
+shaft (cumulative sums) and solving a small dense system for the support
+reactions: O(n_dof) per solve, ~1e-12 relative on the lowest whirl speeds of
+a 10,000-element shaft.  It is prepared once per solver and reused for every
+ratio.  Small models (at most :data:`DENSE_LIMIT` DOF) then use dense LAPACK
+on L^T (M - nG) L with L L^T = K^-1 (:meth:`RatioSolver.speeds` stacks all
+ratios of a small model into one call), large ones ARPACK's Lanczos
+iteration, generalized mode with K^-1 and K y = R^T (R y) (no dense
+n_dof x n_dof array anywhere on that path).
 
 Examples
 --------
@@ -23,6 +35,10 @@ Examples
 >>> whirl = solver.solve(n=1.0, modes=2)
 >>> whirl.speeds.round(1)
 array([ 520.4, 2083.2])
+>>> solver.speeds([-1.0, 0.0, 1.0], modes=2).round(1)
+array([[ 520. , 2076.8],
+       [ 520.2, 2080. ],
+       [ 520.4, 2083.2]])
 """
 from __future__ import annotations
 
@@ -32,10 +48,14 @@ import numpy as np
 import scipy.linalg as la
 import scipy.sparse.linalg as sla
 
-from .assembly import Model
+from .assembly import Model, StiffnessRoot, stiffness_root
 
 #: Models with at most this many DOF are solved with dense LAPACK.
 DENSE_LIMIT = 600
+#: Dense sweeps of at most this many DOF solve all their ratios in one stacked LAPACK call.
+STACK_LIMIT = 128
+#: Relative accuracy asked of ARPACK (the Ritz values come out far more accurate).
+LANCZOS_TOL = 1e-10
 
 
 @dataclass(frozen=True, eq=False)
@@ -60,6 +80,88 @@ class RatioWhirl:
         return self.n * self.speeds
 
 
+def _revcumsum(v: np.ndarray) -> np.ndarray:
+    return np.cumsum(v[::-1], axis=0)[::-1]
+
+
+class Flexibility:
+    """K^-1 and K of a model through its stiffness root, for vectors or blocks of them.
+
+    R^T w = b is the shaft's equilibrium (element moments from nodal loads)
+    and R y = w its kinematics (displacements from element curvatures), both
+    cumulative sums from the left end (which they treat as clamped); the
+    support reactions and the rigid motion that undo that clamp come from one
+    small (supports + 2)-square system, inverted here (the force method).
+
+    >>> from rotorsim.model import Material, Rotor, Section, Support
+    >>> from rotorsim.assembly import assemble
+    >>> rotor = Rotor("shaft", (Section(0.6, 6, Material(2e11, 7810.0), diameter=0.015),),
+    ...               supports=(Support(0.1, "spring", k=1e6), Support(0.3), Support(0.6)))
+    >>> model = assemble(rotor)
+    >>> flex = Flexibility(stiffness_root(model))
+    >>> b = np.arange(model.n_dof, dtype=float)
+    >>> bool(np.allclose(model.K @ flex.solve(b), b))
+    True
+    """
+
+    def __init__(self, root: StiffnessRoot):
+        self._half_l, self._inv_a, self._inv_2s = root.l / 2, 1 / root.a, 1 / (2 * root.s)
+        self._x = np.concatenate([[0.0], np.cumsum(root.l)])
+        self.n_dof, self._free = len(root.free), root.free
+        self._nodes, pinned = root.support_nodes, np.isinf(root.support_k)
+        self._scale = np.sqrt(np.where(pinned, 1.0, root.support_k))
+        ns = len(self._nodes)
+        # Unknowns: a (scaled) reaction per support, then the rigid shift and tilt.  Rows: each
+        # support's compatibility (pinned: z = 0; spring: sqrt(k) z = its reaction), then the
+        # force and moment balance of the rigid motions.  _hz, _hpsi: clamped-left response to
+        # each unit reaction.
+        loads = np.zeros((len(self._x), ns))
+        loads[self._nodes, np.arange(ns)] = self._scale
+        self._hz, self._hpsi = self._kinematics(*self._equilibrium(loads, np.zeros_like(loads)))
+        rigid = self._scale[:, None] * np.stack([np.ones(ns), self._x[self._nodes]], axis=1)
+        system = np.block([[np.diag(np.where(pinned, 0.0, 1.0)) + self._scale[:, None] * self._hz[self._nodes],
+                            -rigid], [rigid.T, np.zeros((2, 2))]])
+        self._system = la.inv(system)   # (supports + 2) square: a product per solve beats a LU call
+        self._root = root.matrix()
+        self._root_t = self._root.T.tocsr()
+
+    def _kinematics(self, w1: np.ndarray, w2: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Nodal z, psi from element rows w with z_0 = psi_0 = 0 (shape (n_nodes, k))."""
+        psi = np.zeros((len(self._x), w1.shape[1]))
+        np.cumsum(w1 * self._inv_a[:, None], axis=0, out=psi[1:])
+        dz = self._half_l[:, None] * (psi[:-1] + psi[1:]) - w2 * self._inv_2s[:, None]
+        z = np.zeros_like(psi)
+        np.cumsum(dz, axis=0, out=z[1:])
+        return z, psi
+
+    def _equilibrium(self, fz: np.ndarray, fpsi: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """The transpose of :meth:`_kinematics`: element rows from nodal loads."""
+        dz = _revcumsum(fz[1:])
+        arm = self._half_l[:, None] * dz
+        m = fpsi.copy()
+        m[:-1] += arm
+        m[1:] += arm
+        return _revcumsum(m[1:]) * self._inv_a[:, None], -dz * self._inv_2s[:, None]
+
+    def solve(self, b: np.ndarray) -> np.ndarray:
+        """K^-1 b for b of shape (n_dof,) or (n_dof, k)."""
+        full = np.zeros((2 * len(self._x), b.size // self.n_dof))
+        full[self._free] = b.reshape(self.n_dof, -1)
+        fz, fpsi = full[0::2], full[1::2]
+        z, psi = self._kinematics(*self._equilibrium(fz, fpsi))
+        rhs = np.concatenate([self._scale[:, None] * z[self._nodes], fz.sum(axis=0, keepdims=True),
+                              self._x[None] @ fz + fpsi.sum(axis=0, keepdims=True)])
+        sol = self._system @ rhs
+        reaction, shift, tilt = sol[:-2], sol[-2], sol[-1]
+        full[0::2] = z + (shift - self._hz @ reaction + self._x[:, None] * tilt)
+        full[1::2] = psi + (tilt - self._hpsi @ reaction)
+        return full[self._free].reshape(b.shape)
+
+    def stiffness(self, y: np.ndarray) -> np.ndarray:
+        """K y as R^T (R y), free of the cancellation in K's entries."""
+        return self._root_t @ (self._root @ y)
+
+
 def _scaled(shapes: np.ndarray, model: Model) -> np.ndarray:
     z_rows = np.flatnonzero(model.free % 2 == 0)
     z = shapes[z_rows]
@@ -68,7 +170,7 @@ def _scaled(shapes: np.ndarray, model: Model) -> np.ndarray:
 
 
 class RatioSolver:
-    """Fixed-ratio eigen solver of one model; K is factored once, here.
+    """Fixed-ratio eigen solver of one model; K^-1 is prepared once, here.
 
     Parameters
     ----------
@@ -81,45 +183,78 @@ class RatioSolver:
     def __init__(self, model: Model, dense: bool | None = None):
         self.model = model
         self.dense = model.n_dof <= DENSE_LIMIT if dense is None else dense
+        self._flex = Flexibility(stiffness_root(model))
+        n = model.n_dof
         if self.dense:
-            self._chol = la.cholesky(model.K.toarray(), lower=True)
+            f = self._flex.solve(np.eye(n))
+            self._l = la.cholesky((f + f.T) / 2, lower=True)
+            self._lm, self._lg = (self._l.T @ (a @ self._l) for a in (model.M, model.G))
         else:
-            self._lu = sla.splu(model.K.tocsc(), permc_spec="NATURAL", diag_pivot_thresh=0.0)
-            n = model.n_dof
-            self._kinv = sla.LinearOperator((n, n), matvec=self._lu.solve, dtype=float)
+            self._kinv = sla.LinearOperator((n, n), matvec=self._flex.solve, dtype=float)
+            self._k = sla.LinearOperator((n, n), matvec=self._flex.stiffness, dtype=float)
 
     def solve(self, n: float, modes: int) -> RatioWhirl:
         """The lowest ``modes`` whirl speeds at ratio ``n`` (fewer if the rest have none)."""
-        if modes < 1:
-            raise ValueError(f"modes must be >= 1, got {modes}")
-        modes = min(modes, self.model.n_dof)
-        a = self.model.M - n * self.model.G
-        lam, vec, scale = self._dense(a, modes) if self.dense else self._sparse(a, modes)
-        # lambda within roundoff of 0 is 0 (no whirl speed): M - nG is singular e.g. for lumped1
-        # with thin discs (Ip = 2 Id) at n = 1/2, whose computed zeros would be omega ~ 1e10..1e18.
-        keep = lam > self.model.n_dof * np.finfo(float).eps * scale
+        lam, vec, scale = self._eigen(float(n), self._checked(modes), vectors=True)
+        keep = self._positive(lam, scale)
         lam, vec = lam[keep], vec[:, keep]
         order = np.argsort(-lam)
         return RatioWhirl(float(n), 1 / np.sqrt(lam[order]), _scaled(vec[:, order], self.model))
 
-    def _dense(self, a, modes: int):
-        linv_a = la.solve_triangular(self._chol, a.toarray(), lower=True)
-        c = la.solve_triangular(self._chol, linv_a.T, lower=True)
-        size = c.shape[0]
-        lam, y = la.eigh((c + c.T) / 2, subset_by_index=[size - modes, size - 1])
-        return lam, la.solve_triangular(self._chol, y, lower=True, trans="T"), la.norm(c)
+    def sweep(self, ratios, modes: int) -> list[RatioWhirl]:
+        """:meth:`solve` at each ratio in ``ratios``."""
+        return [self.solve(n, modes) for n in np.asarray(ratios, dtype=float).ravel()]
 
-    def _sparse(self, a, modes: int):
+    def speeds(self, ratios, modes: int) -> np.ndarray:
+        """Whirl speeds only, (len(ratios), modes) ascending per row, NaN where a ratio has fewer.
+
+        Small dense models solve all ratios in one stacked LAPACK call.
+        """
+        ratios = np.asarray(ratios, dtype=float).ravel()
+        modes = self._checked(modes)
+        out = np.full((len(ratios), modes), np.nan)
+        if self.dense and self.model.n_dof <= STACK_LIMIT:
+            for part in np.array_split(np.arange(len(ratios)), max(1, len(ratios) * self.model.n_dof**2 // 2**21)):
+                c = self._lm[None] - ratios[part, None, None] * self._lg[None]
+                lam = np.linalg.eigvalsh(c)[:, -modes:]
+                keep = self._positive(lam, np.linalg.norm(c, axis=(1, 2))[:, None])
+                out[part] = np.sort(np.where(keep, 1 / np.sqrt(np.where(keep, lam, 1.0)), np.nan), axis=1)
+            return out
+        for i, n in enumerate(ratios):
+            lam, _, scale = self._eigen(n, modes, vectors=False)
+            lam = lam[self._positive(lam, scale)]
+            out[i, :len(lam)] = np.sort(1 / np.sqrt(lam))
+        return out
+
+    def _checked(self, modes: int) -> int:
+        if modes < 1:
+            raise ValueError(f"modes must be >= 1, got {modes}")
+        return min(modes, self.model.n_dof)
+
+    def _positive(self, lam: np.ndarray, scale) -> np.ndarray:
+        # lambda within roundoff of 0 is 0 (no whirl speed): M - nG is singular e.g. for lumped1
+        # with thin discs (Ip = 2 Id) at n = 1/2, whose computed zeros would be omega ~ 1e10..1e18.
+        return lam > self.model.n_dof * np.finfo(float).eps * scale
+
+    def _eigen(self, n: float, modes: int, vectors: bool):
+        """The ``modes`` largest lambda (+ vectors) and the scale that tells roundoff from zero."""
+        if self.dense:
+            c = self._lm - n * self._lg
+            size = c.shape[0]
+            got = la.eigh(c, subset_by_index=[size - modes, size - 1], eigvals_only=not vectors,
+                          check_finite=False)
+            lam, vec = got if vectors else (got, None)
+            return lam, None if vec is None else self._l @ vec, la.norm(c)
         size = self.model.n_dof
         if modes >= size - 1:
             raise ValueError(f"the sparse path needs modes < n_dof - 1 = {size - 1}; use dense=True")
-        ncv = min(size, max(2 * modes + 1, modes + 20))
-        lam, vec = sla.eigsh(a, k=modes, M=self.model.K, Minv=self._kinv, which="LA", ncv=ncv,
-                             v0=np.ones(size), tol=1e-12)
+        ncv = min(size, max(2 * modes + 1, modes + 8))
+        got = sla.eigsh(self.model.M - n * self.model.G, k=modes, M=self._k, Minv=self._kinv, which="LA",
+                        ncv=ncv, v0=np.ones(size), tol=LANCZOS_TOL, return_eigenvectors=vectors)
+        lam, vec = got if vectors else (got, None)
         return lam, vec, np.abs(lam).max()
 
 
 def whirl_speeds(model: Model, ratios, modes: int = 4) -> list[RatioWhirl]:
-    """Whirl speeds at each ratio in ``ratios`` (one K factorization for all)."""
-    solver = RatioSolver(model)
-    return [solver.solve(float(n), modes) for n in ratios]
+    """Whirl speeds at each ratio in ``ratios`` (K^-1 prepared once for all)."""
+    return RatioSolver(model).sweep(ratios, modes)

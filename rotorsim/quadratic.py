@@ -10,10 +10,18 @@ pencil A x = omega B x, A = [[0, I], [K, Omega G]], B = diag(I, M), and
 
     A^-1 B [Z; W] = [K^-1 (M W - Omega G Z); Z]
 
-needs only K^-1: :class:`SpeedSolver` factors K once and finds the roots of
-smallest |omega| as the largest eigenvalues mu = 1/omega of A^-1 B (dense
-LAPACK for small models, ARPACK for large ones).  This is independent of the
-fixed-ratio route and serves as its cross-check and for Campbell-by-speed.
+needs only K^-1: :class:`SpeedSolver` prepares it once (the stiffness-root
+:class:`~rotorsim.eigen.Flexibility`) and finds the roots of smallest |omega|
+as the largest eigenvalues mu = 1/omega of A^-1 B with ARPACK for large
+models.  Small ones use the symmetric form of the same pencil,
+
+    [[-Omega G, M], [M, 0]] x = mu diag(K, M) x,
+
+reduced with L L^T = K^-1 and M = L_M L_M^T to the symmetric matrix
+C(Omega) = [[-Omega L^T G L, L^T L_M], [L_M^T L, 0]]: all roots from one
+symmetric LAPACK call, and a sweep of speeds in one stacked call.  This is
+independent of the fixed-ratio route and serves as its cross-check and for
+Campbell-by-speed.
 
 Examples
 --------
@@ -33,8 +41,8 @@ import numpy as np
 import scipy.linalg as la
 import scipy.sparse.linalg as sla
 
-from .assembly import Model
-from .eigen import DENSE_LIMIT
+from .assembly import Model, stiffness_root
+from .eigen import DENSE_LIMIT, Flexibility
 
 
 @dataclass(frozen=True, eq=False)
@@ -50,51 +58,70 @@ class SpeedWhirl:
 
 
 class SpeedSolver:
-    """Fixed-speed solver of one model; K is factored once, here."""
+    """Fixed-speed solver of one model; K^-1 is prepared once, here."""
 
     def __init__(self, model: Model, dense: bool | None = None):
         self.model = model
         self.dense = model.n_dof <= DENSE_LIMIT // 2 if dense is None else dense
+        self._flex = Flexibility(stiffness_root(model))
         if self.dense:
-            cho = la.cho_factor(model.K.toarray())
-            self._kinv_m = la.cho_solve(cho, model.M.toarray())
-            self._kinv_g = la.cho_solve(cho, model.G.toarray())
-        else:
-            self._lu = sla.splu(model.K.tocsc(), permc_spec="NATURAL", diag_pivot_thresh=0.0)
+            n = model.n_dof
+            f = self._flex.solve(np.eye(n))
+            l = la.cholesky((f + f.T) / 2, lower=True)
+            coupling = l.T @ la.cholesky(model.M.toarray(), lower=True)
+            zero = np.zeros((n, n))
+            self._c0 = np.block([[zero, coupling], [coupling.T, zero]])
+            self._c1 = np.block([[-(l.T @ (model.G @ l)), zero], [zero, zero]])
 
     def roots(self, speed: float, count: int) -> np.ndarray:
         """The ``count`` roots omega of smallest magnitude (real, signed)."""
         n = self.model.n_dof
         count = min(count, 2 * n - 2)
         if self.dense:
-            op = np.block([[-speed * self._kinv_g, self._kinv_m], [np.eye(n), np.zeros((n, n))]])
-            mu = la.eigvals(op)
+            mu = la.eigvalsh(self._c0 + speed * self._c1, check_finite=False)
         else:
             mu = sla.eigs(self._operator(speed), k=count, which="LM", v0=np.ones(2 * n),
-                          tol=1e-13, return_eigenvectors=False)
+                          tol=1e-13, return_eigenvectors=False).real
         mu = mu[np.argsort(-np.abs(mu))][:count]
-        return 1 / mu.real
+        return 1 / mu
 
     def _operator(self, speed: float) -> sla.LinearOperator:
         n, m, g = self.model.n_dof, self.model.M, self.model.G
 
         def matvec(x):
             z, w = x[:n], x[n:]
-            rhs = m @ w - speed * (g @ z)
-            # SuperLU of a real K solves real right-hand sides: the two parts separately.
-            return np.concatenate([self._lu.solve(rhs.real.copy()) + 1j * self._lu.solve(rhs.imag.copy()), z])
+            return np.concatenate([self._flex.solve(m @ w - speed * (g @ z)), z])
 
-        return sla.LinearOperator((2 * n, 2 * n), matvec=matvec, dtype=complex)
+        return sla.LinearOperator((2 * n, 2 * n), matvec=matvec, dtype=float)
 
     def solve(self, speed: float, modes: int) -> SpeedWhirl:
         """The lowest ``modes`` forward and ``modes`` backward whirl speeds at ``speed``."""
         if modes < 1:
             raise ValueError(f"modes must be >= 1, got {modes}")
+        if self.dense:
+            return _split(speed, 1 / la.eigvalsh(self._c0 + speed * self._c1, check_finite=False), modes)
         count = 2 * modes + 2
         while True:
-            omega = self.roots(speed, count)
-            fwd, bwd = np.sort(omega[omega > 0]), np.sort(-omega[omega < 0])
-            enough = len(fwd) >= modes and len(bwd) >= modes
+            found = _split(speed, self.roots(speed, count), modes)
+            enough = len(found.forward) >= modes and len(found.backward) >= modes
             if enough or count >= 2 * self.model.n_dof - 2:
-                return SpeedWhirl(float(speed), fwd[:modes], bwd[:modes])
+                return found
             count = min(2 * count, 2 * self.model.n_dof - 2)
+
+    def sweep(self, speeds, modes: int) -> list[SpeedWhirl]:
+        """:meth:`solve` at each speed; the dense path solves all speeds in one stacked call."""
+        speeds = np.asarray(speeds, dtype=float).ravel()
+        if modes < 1:
+            raise ValueError(f"modes must be >= 1, got {modes}")
+        if not self.dense:
+            return [self.solve(s, modes) for s in speeds]
+        out = []
+        for part in np.array_split(speeds, max(1, len(speeds) * self._c0.size // 2**21)):
+            mu = np.linalg.eigvalsh(self._c0[None] + part[:, None, None] * self._c1[None])
+            out += [_split(s, 1 / m, modes) for s, m in zip(part, mu)]
+        return out
+
+
+def _split(speed: float, omega: np.ndarray, modes: int) -> SpeedWhirl:
+    fwd, bwd = np.sort(omega[omega > 0]), np.sort(-omega[omega < 0])
+    return SpeedWhirl(float(speed), fwd[:modes], bwd[:modes])

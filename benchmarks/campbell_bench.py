@@ -1,0 +1,240 @@
+"""Campbell diagram of Example 2 (12 elements, 4 modes, 50 points): rotorsim against the classics.
+
+Prints one table, each time the median of REPEATS runs in this process, each run from the
+rotor description to the whirl speeds (matrices built inside the timing):
+
+- rotorsim by ratio, each mass scheme: ``campbell(assemble(rotor, scheme), 4, points=50)``
+  (50 ratios per direction: 4 forward + 4 backward branches of 50 points);
+- rotorsim by speed: ``campbell_by_speed`` at 50 spin speeds (4 forward + 4 backward each);
+- dense real state space, the classic method, written here: the real 8 x 8 Nelson-McVaugh
+  element (4 DOF per node: u_x, u_y, theta_x, theta_y), M q'' + Omega G q' + K q = 0 with G
+  skew, A = [[0, I], [-M^-1 K, -M^-1 Omega G]] and ``scipy.linalg.eig`` at each of the 50
+  speeds, whirl direction from the eigenvectors (M^-1 K and M^-1 G computed once, in its
+  favour); its whirl speeds must equal rotorsim's by-speed ones (checked, printed);
+- ROSS (``ross-rotordynamics``, ``pip install -e .[bench]``) when importable:
+  ``run_campbell`` at the same 50 speeds, 8 frequencies, a fresh rotor per run (ROSS caches
+  ``run_modal`` per rotor object); shaft elements without shear (Euler-Bernoulli with rotary
+  inertia and gyroscopics, as rotorsim), pinned ends as 1e12 N/m bearings; its lowest whirl
+  speeds are compared with rotorsim's to show it is the same rotor.
+
+    python benchmarks/campbell_bench.py
+"""
+from __future__ import annotations
+
+import os
+
+# One BLAS thread unless the environment says otherwise (set before numpy loads): every solve here
+# is a run of small LAPACK/BLAS calls, which OpenBLAS threads slow down, by up to 10x on a
+# 2-core machine that is running anything else.  Every column of a table shares the setting.
+for _name in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
+    os.environ.setdefault(_name, "1")
+
+import contextlib
+import platform
+import statistics
+import time
+import warnings
+from pathlib import Path
+
+import numpy as np
+import scipy
+import scipy.linalg as la
+
+from rotorsim.assembly import assemble
+from rotorsim.campbell import campbell, campbell_by_speed
+from rotorsim.elements import SCHEMES
+from rotorsim.io import load_rotor
+
+CASE = Path(__file__).resolve().parents[1] / "verification" / "cases" / "ganguly2016-ex2-m12.toml"
+MODES, POINTS, REPEATS, ROSS_REPEATS = 4, 50, 7, 5
+PIN_STIFFNESS = 1e12   # N/m: ROSS has no pinned support, a very stiff bearing stands in
+
+
+def machine() -> str:
+    """CPU, core count, versions and the BLAS thread setting, for the table's header."""
+    cpu = next((line.split(":", 1)[1].strip() for line in Path("/proc/cpuinfo").read_text().splitlines()
+                if line.startswith("model name")), platform.processor()) if Path("/proc/cpuinfo").exists() else "?"
+    blas = f"OPENBLAS_NUM_THREADS={os.environ.get('OPENBLAS_NUM_THREADS')}"
+    return (f"{cpu}, {os.cpu_count()} CPUs; Python {platform.python_version()}, numpy {np.__version__}, "
+            f"scipy {scipy.__version__}; BLAS: {blas}")
+
+
+def median_time(run, repeats: int = REPEATS):
+    """(median seconds, last result) of ``repeats`` calls after one untimed warm-up call."""
+    result = run()
+    times = []
+    for _ in range(repeats):
+        start = time.perf_counter()
+        result = run()
+        times.append(time.perf_counter() - start)
+    return statistics.median(times), result
+
+
+# --- the classic method: real coordinates, dense state space --------------------------------
+
+def nelson_mcvaugh(l: float) -> tuple[np.ndarray, ...]:
+    """Patterns of the real 8 x 8 Euler-Bernoulli element (Nelson & McVaugh 1976), DOF per node
+    (u_x, u_y, theta_x, theta_y) with du_x/ds = theta_y, du_y/ds = -theta_x.
+    K = EI/l^3 k, M = mu l/420 mt + mu kappa^2/(30 l) mr, G = mu kappa^2/(15 l) g (skew)."""
+    a, b, c = 6 * l, 4 * l * l, 2 * l * l
+    k = [[12, 0, 0, a, -12, 0, 0, a], [0, 12, -a, 0, 0, -12, -a, 0], [0, -a, b, 0, 0, a, c, 0],
+         [a, 0, 0, b, -a, 0, 0, c], [-12, 0, 0, -a, 12, 0, 0, -a], [0, -12, a, 0, 0, 12, a, 0],
+         [0, -a, c, 0, 0, a, b, 0], [a, 0, 0, c, -a, 0, 0, b]]
+    p, q, r, s = 22 * l, 13 * l, 3 * l * l, 3 * l
+    mt = [[156, 0, 0, p, 54, 0, 0, -q], [0, 156, -p, 0, 0, 54, q, 0], [0, -p, b, 0, 0, -q, -r, 0],
+          [p, 0, 0, b, q, 0, 0, -r], [54, 0, 0, q, 156, 0, 0, -p], [0, 54, -q, 0, 0, 156, p, 0],
+          [0, q, -r, 0, 0, p, b, 0], [-q, 0, 0, -r, -p, 0, 0, b]]
+    e = l * l
+    mr = [[36, 0, 0, s, -36, 0, 0, s], [0, 36, -s, 0, 0, -36, -s, 0], [0, -s, b, 0, 0, s, -e, 0],
+          [s, 0, 0, b, -s, 0, 0, -e], [-36, 0, 0, -s, 36, 0, 0, -s], [0, -36, s, 0, 0, 36, s, 0],
+          [0, -s, -e, 0, 0, s, b, 0], [s, 0, 0, -e, -s, 0, 0, b]]
+    g = [[0, 36, -s, 0, 0, -36, -s, 0], [-36, 0, 0, -s, 36, 0, 0, -s], [s, 0, 0, b, -s, 0, 0, -e],
+         [0, s, -b, 0, 0, -s, e, 0], [0, -36, s, 0, 0, 36, s, 0], [36, 0, 0, s, -36, 0, 0, s],
+         [s, 0, 0, -e, -s, 0, 0, b], [0, s, e, 0, 0, -s, -b, 0]]
+    return tuple(np.array(x, dtype=float) for x in (k, mt, mr, g))
+
+
+def real_matrices(rotor):
+    """Dense real K, M, G (rows/columns of pinned u_x, u_y removed) and the u_x, u_y rows."""
+    x = rotor.node_positions
+    n = 4 * len(x)
+    K, M, G = np.zeros((n, n)), np.zeros((n, n)), np.zeros((n, n))
+    sections = [s for s in rotor.sections for _ in range(s.elements)]
+    for e, sec in enumerate(sections):
+        l, area, inertia = x[e + 1] - x[e], sec.area, sec.inertia
+        mu, k2 = sec.material.rho * area, inertia / area
+        k, mt, mr, g = nelson_mcvaugh(l)
+        block = slice(4 * e, 4 * e + 8)
+        K[block, block] += sec.material.E * inertia / l**3 * k
+        M[block, block] += mu * l / 420 * mt + mu * k2 / (30 * l) * mr
+        G[block, block] += mu * k2 / (15 * l) * g
+    for d in rotor.discs:
+        i = 4 * rotor.node_at(d.at)
+        M[i:i + 4, i:i + 4] += np.diag([d.mass, d.mass, d.Id, d.Id])
+        G[i + 2, i + 3] += d.Ip
+        G[i + 3, i + 2] -= d.Ip
+    for s in rotor.supports:
+        i = 4 * rotor.node_at(s.at)
+        K[i, i] += s.k
+        K[i + 1, i + 1] += s.k
+    pinned = [4 * rotor.node_at(s.at) + q for s in rotor.supports if s.type == "pinned" for q in (0, 1)]
+    keep = np.setdiff1d(np.arange(n), pinned)
+    sub = np.ix_(keep, keep)
+    return K[sub], M[sub], G[sub], np.flatnonzero(keep % 4 == 0), np.flatnonzero(keep % 4 == 1)
+
+
+def campbell_real_state_space(rotor, speeds, modes: int):
+    """Forward and backward whirl speeds (len(speeds), modes) by scipy.linalg.eig per speed."""
+    K, M, G, ux, uy = real_matrices(rotor)
+    n = K.shape[0]
+    minv_k, minv_g = la.solve(M, K), la.solve(M, G)
+    top = np.hstack([np.zeros((n, n)), np.eye(n)])
+    forward, backward = np.full((len(speeds), modes), np.nan), np.full((len(speeds), modes), np.nan)
+    for i, speed in enumerate(speeds):
+        s, v = la.eig(np.vstack([top, np.hstack([-minv_k, -speed * minv_g])]))
+        up = s.imag > 0
+        omega, v = s.imag[up], v[:n, up]
+        if speed == 0:   # standstill: every whirl speed is a forward-backward pair
+            f = b = np.sort(omega)[::2]
+        else:            # z = u_x + j u_y: forward when |X + jY| > |X - jY| over the nodes
+            is_fwd = (np.abs(v[ux] + 1j * v[uy]) ** 2).sum(0) > (np.abs(v[ux] - 1j * v[uy]) ** 2).sum(0)
+            f, b = np.sort(omega[is_fwd]), np.sort(omega[~is_fwd])
+        forward[i, :min(modes, len(f))], backward[i, :min(modes, len(b))] = f[:modes], b[:modes]
+    return forward, backward, 2 * n
+
+
+# --- ROSS ------------------------------------------------------------------------------------
+
+@contextlib.contextmanager
+def _quiet():
+    """Silence ROSS's import chatter (REFPROP notices written by its dependencies)."""
+    with open(os.devnull, "w") as null, warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        saved = os.dup(1), os.dup(2)
+        os.dup2(null.fileno(), 1), os.dup2(null.fileno(), 2)
+        try:
+            with contextlib.redirect_stdout(null), contextlib.redirect_stderr(null):
+                yield
+        finally:
+            os.dup2(saved[0], 1), os.dup2(saved[1], 2)
+            os.close(saved[0]), os.close(saved[1])
+
+
+def import_ross():
+    try:
+        with _quiet():
+            import ross
+        return ross
+    except Exception as exc:   # ImportError, or a broken dependency (ROSS 2.3 with plotly >= 7)
+        return f"{type(exc).__name__}: {exc}"
+
+
+def ross_rotor(rs, rotor):
+    sec0 = rotor.sections[0]
+    steel = rs.Material(name="bench_steel", rho=sec0.material.rho, E=sec0.material.E, Poisson=0.3)
+    x = rotor.node_positions
+    sections = [s for s in rotor.sections for _ in range(s.elements)]
+    shaft = [rs.ShaftElement(L=x[e + 1] - x[e], idl=s.inner_diameter, odl=s.diameter, material=steel, n=e,
+                             shear_effects=False, rotary_inertia=True, gyroscopic=True)
+             for e, s in enumerate(sections)]
+    discs = [rs.DiskElement(n=rotor.node_at(d.at), m=d.mass, Id=d.Id, Ip=d.Ip) for d in rotor.discs]
+    bearings = [rs.BearingElement(n=rotor.node_at(s.at), kxx=PIN_STIFFNESS if s.type == "pinned" else s.k,
+                                  cxx=0.0) for s in rotor.supports]
+    return rs.Rotor(shaft, discs, bearings)
+
+
+def ross_campbell(rs, rotor, speeds, frequencies: int):
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        built = ross_rotor(rs, rotor)
+        return built.run_campbell(speeds, frequencies=frequencies).wd, built.ndof
+
+
+# --- the table -------------------------------------------------------------------------------
+
+def lowest(forward: np.ndarray, backward: np.ndarray, count: int) -> np.ndarray:
+    return np.sort(np.hstack([forward, backward]), axis=1)[:, :count]
+
+
+def main() -> None:
+    rotor = load_rotor(CASE)
+    print(f"Campbell diagram: {rotor.name}, {MODES} modes, {POINTS} points; median of {REPEATS} runs")
+    print(f"machine: {machine()}")
+    rows = []
+    for scheme in SCHEMES:
+        t, _ = median_time(lambda: campbell(assemble(rotor, scheme), MODES, points=POINTS))
+        rows.append((f"rotorsim by ratio, {scheme}", assemble(rotor, scheme).n_dof, t))
+    speeds = np.linspace(0.0, campbell(assemble(rotor), MODES, points=POINTS).max_speed, POINTS)
+    t, by_speed = median_time(lambda: campbell_by_speed(assemble(rotor), speeds, MODES))
+    rows.append(("rotorsim by speed, consistent", assemble(rotor).n_dof, t))
+    t_real, (fwd, bwd, real_size) = median_time(lambda: campbell_real_state_space(rotor, speeds, MODES))
+    rows.append(("dense real state space (classic)", real_size, t_real))
+    diff_f = np.nanmax(np.abs(fwd / by_speed.forward - 1))
+    diff_b = np.nanmax(np.abs(bwd / by_speed.backward - 1))
+    rs = import_ross()
+    t_ross = None
+    if isinstance(rs, str):
+        ross_note = f"ROSS column skipped: ross-rotordynamics not importable ({rs}); pip install -e .[bench]"
+    else:
+        t_ross, (wd, ndof) = median_time(lambda: ross_campbell(rs, rotor, speeds, 2 * MODES), ROSS_REPEATS)
+        rows.append((f"ROSS {rs.__version__} run_campbell (median of {ROSS_REPEATS})", 2 * ndof, t_ross))
+        wide = campbell_by_speed(assemble(rotor), speeds[[0, -1]], 2 * MODES)
+        ref = lowest(wide.forward, wide.backward, 2 * MODES)
+        got = np.sort(wd[[0, -1]], axis=1)
+        ross_note = (f"ROSS vs rotorsim, {2 * MODES} lowest whirl speeds at Omega = 0 and {speeds[-1]:.0f} rad/s: "
+                     f"max relative difference {np.max(np.abs(got / ref - 1)):.1e} "
+                     f"(pinned ends as {PIN_STIFFNESS:.0e} N/m bearings)")
+    print()
+    print(f"{'method':<44} {'size':>5} {'median ms':>10} {'x vs real':>10} {'x vs ROSS':>10}")
+    for name, size, t in rows:
+        vs_ross = f"{t_ross / t:10.1f}" if t_ross else f"{'-':>10}"
+        print(f"{name:<44} {size:>5} {1e3 * t:>10.2f} {t_real / t:>10.1f} {vs_ross}")
+    print()
+    print("size: complex DOF (rotorsim), state-space dimension (real baseline, ROSS)")
+    print(f"real baseline vs rotorsim by speed: max relative difference {diff_f:.1e} forward, "
+          f"{diff_b:.1e} backward")
+    print(ross_note)
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,100 @@
+"""Large models: a 10,000-element rotor solved sparse, within a memory budget, to the exact answer.
+
+References: formulation.md, "An exact reference: the uniform simply supported shaft",
+
+    omega_k(n)^2 = E I beta^4 / (mu (1 + kappa^2 beta^2 (1 - 2 n))),   beta = k pi / L;
+
+the consistent error falls at order h^4 (6.5e-8 at 32 elements), so at 10,000 elements the
+lowest modes carry no discretization error a double can see and what is left is roundoff.
+Solving with K's own entries gave 3e-3 .. 5e-2 here (cancellation ~ eps (L/h)^4); the
+stiffness root (rotorsim.eigen.Flexibility) keeps it near 1e-12.  Independent method for the
+force method's support system: K @ K^-1 b = b for every kind of support layout, and the dense
+and sparse paths agree on a statically indeterminate (three-support) rotor.
+"""
+import tracemalloc
+
+import numpy as np
+import pytest
+import scipy.sparse as sp
+
+from rotorsim.assembly import assemble, stiffness_root
+from rotorsim.eigen import Flexibility, RatioSolver
+from rotorsim.elements import SCHEMES
+from rotorsim.model import Disc, Material, Rotor, Section, Support
+
+STEEL = Material(E=2.0e11, rho=7810.0)
+LENGTH, DIAMETER = 0.6, 0.015
+ELEMENTS = 10_000
+MEMORY_BUDGET = 100 * 2**20   # bytes; one dense n_dof x n_dof array alone would be 3.2 GB
+
+
+def exact(k: int, n: float) -> float:
+    area, inertia = np.pi * DIAMETER**2 / 4, np.pi * DIAMETER**4 / 64
+    beta = k * np.pi / LENGTH
+    return float(np.sqrt(STEEL.E * inertia * beta**4 / (STEEL.rho * area * (1 + inertia / area * beta**2 * (1 - 2 * n)))))
+
+
+def test_ten_thousand_elements_sparse_within_budget_and_exact():
+    """Exact solution: the 10,000-element uniform pinned shaft's 3 lowest whirl speeds at n = 0, +1, -1
+    to 1e-9 relative, with sparse matrices, the sparse solver path and a tracemalloc peak under budget."""
+    tracemalloc.start()
+    try:
+        model = assemble(Rotor("fine shaft", (Section(LENGTH, ELEMENTS, STEEL, diameter=DIAMETER),),
+                               supports=(Support(0.0), Support(LENGTH))))
+        solver = RatioSolver(model)
+        whirl = {n: solver.solve(n, 3) for n in (0.0, 1.0, -1.0)}
+        peak = tracemalloc.get_traced_memory()[1]
+    finally:
+        tracemalloc.stop()
+    assert model.n_dof == 2 * ELEMENTS
+    for name in "KMGC":
+        assert sp.issparse(getattr(model, name)), f"model.{name} is {type(getattr(model, name)).__name__}"
+    assert not solver.dense, "a 20,000-DOF model must take the sparse path"
+    assert peak < MEMORY_BUDGET, f"tracemalloc peak {peak / 2**20:.1f} MiB > {MEMORY_BUDGET / 2**20:.0f} MiB"
+    for n, w in whirl.items():
+        expected = [exact(k, n) for k in (1, 2, 3)]
+        error = np.abs(w.speeds / expected - 1).max()
+        assert error < 1e-9, f"n = {n}: {w.speeds} vs exact {expected}, relative error {error:.1e}"
+        assert w.shapes.shape == (model.n_dof, 3)
+
+
+LAYOUTS = {
+    "pinned ends": (Support(0.0), Support(0.6)),
+    "springs, overhung": (Support(0.1, "spring", k=1e6), Support(0.45, "spring", k=3e7)),
+    "pinned + spring": (Support(0.0), Support(0.6, "spring", k=5e6)),
+    "three pinned": (Support(0.0), Support(0.3), Support(0.6)),
+    "pinned + two springs": (Support(0.0), Support(0.4, "spring", k=1e6), Support(0.6, "spring", k=1e5)),
+}
+
+
+def rotor_on(supports, factor: int = 1) -> Rotor:
+    sections = (Section(0.15, 3 * factor, STEEL, diameter=0.015), Section(0.45, 9 * factor, STEEL, diameter=0.02))
+    return Rotor("layout", sections, supports=supports, discs=(Disc(0.15, 1.0, 0.005, 0.01),))
+
+
+@pytest.mark.parametrize("name", sorted(LAYOUTS))
+def test_flexibility_inverts_k(name):
+    """Definition: K (K^-1 b) = b, K^-1 symmetric, and R^T R = K, for every support layout."""
+    model = assemble(rotor_on(LAYOUTS[name]))
+    flex = Flexibility(stiffness_root(model))
+    K = model.K.toarray()
+    F = flex.solve(np.eye(model.n_dof))
+    np.testing.assert_allclose(K @ F, np.eye(model.n_dof), atol=1e-9)
+    np.testing.assert_allclose(F, F.T, rtol=0, atol=1e-12 * np.abs(F).max())
+    R = stiffness_root(model).matrix()
+    np.testing.assert_allclose((R.T @ R).toarray(), K, rtol=0, atol=1e-12 * np.abs(K).max())
+    b = np.arange(model.n_dof, dtype=float)
+    np.testing.assert_allclose(flex.stiffness(b), K @ b, rtol=0, atol=1e-12 * np.abs(K @ b).max())
+
+
+@pytest.mark.parametrize("scheme", SCHEMES)
+@pytest.mark.parametrize("name", ["three pinned", "pinned + two springs"])
+def test_dense_and_sparse_agree_on_indeterminate_rotors(name, scheme):
+    """Independent method (ARPACK on the flexibility vs dense LAPACK on its Cholesky factor): a
+    three-support rotor at 96 elements, 6 whirl speeds to 1e-9 relative at forward and backward ratios."""
+    model = assemble(rotor_on(LAYOUTS[name], factor=8), scheme)
+    dense, sparse = RatioSolver(model, dense=True), RatioSolver(model, dense=False)
+    for n in (0.0, 0.7, 3.0, -1.0, -4.0):
+        a, b = dense.solve(n, 6), sparse.solve(n, 6)
+        np.testing.assert_allclose(b.speeds, a.speeds, rtol=1e-9, err_msg=f"n = {n}")
+        np.testing.assert_allclose(dense.speeds([n], 6)[0], a.speeds, rtol=1e-12)

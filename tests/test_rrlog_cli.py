@@ -40,6 +40,31 @@ def test_runup_writes_default_log_in_logs(tmp_path, monkeypatch, capsys):
     assert rrd_verify(logs[0]).returncode == 0
 
 
+def test_two_runs_in_one_second_get_two_files_and_two_ids(tmp_path, monkeypatch, capsys):
+    from rotorsim.cli import runlogs
+    monkeypatch.chdir(tmp_path)
+    monkeypatch.setattr(runlogs, "_rrlog", lambda: _FrozenClock(rrlog))
+    assert main(SHORT_RUNUP) == 0 and main(SHORT_RUNUP) == 0
+    files = sorted((tmp_path / "logs").glob("*.rrd"))
+    assert [f.name for f in files] == ["ganguly2016-ex2-damped-runup-20260101T000000Z-2.rrd",
+                                       "ganguly2016-ex2-damped-runup-20260101T000000Z.rrd"]
+    assert [rrlog.open_recording(f).recording_id for f in files] == [f.stem for f in files]
+
+
+class _FrozenClock:
+    """rrlog, with the clock stopped at 2026-01-01 00:00:00 UTC."""
+
+    def __init__(self, module):
+        self._module = module
+
+    def __getattr__(self, name):
+        return getattr(self._module, name)
+
+    @staticmethod
+    def utc_stamp():
+        return "20260101T000000Z"
+
+
 def test_no_log_writes_nothing(tmp_path, monkeypatch, capsys):
     monkeypatch.chdir(tmp_path)
     assert main(SHORT_RUNUP + ["--no-log", "--json"]) == 0

@@ -71,7 +71,8 @@ class Session:
         if self.log is None and not self.args.no_log:
             rrlog = _rrlog()
             self.path.parent.mkdir(exist_ok=True)
-            self.log = rrlog.RunLog(self.path, self.command, self._slug, self._stamp, self.info)
+            own_id = None if self.args.log else self.path.stem      # the default file's stem, -2 and all
+            self.log = rrlog.RunLog(self.path, self.command, self._slug, self._stamp, self.info, own_id)
             rrlog.log_rotor(self.log, self.rotor)
 
     @property

@@ -2,9 +2,10 @@
 
 A :class:`RunLog` owns a :class:`rerun.RecordingStream` of its own (never the
 global recording) saving to one ``.rrd`` file.  Application id ``rotorsim``;
-recording id ``<rotor-slug>-<command>-<UTC timestamp>`` (the same stem as the
-default file name, so it is derived from the command, the rotor and the time,
-and stable: the file says which run it is).  Closing it (or leaving its
+recording id ``<rotor-slug>-<command>-<UTC timestamp>``, derived from the
+rotor, the command and the time (the command line passes the default file's
+stem, which is the same unless a ``-2`` suffix kept two runs in one second
+apart), so it is stable and says which run the file holds.  Closing it (or leaving its
 ``with`` block, also through an exception or Ctrl-C) records the status,
 sends the default blueprint for what was logged, flushes, and disconnects,
 which writes the RRD footer.
@@ -84,14 +85,16 @@ class RunLog:
     path : the .rrd file (its folder must exist).
     command : "runup" or "verify" (any word).
     rotor_slug, stamp : parts of the recording id (see the module docstring).
+    recording_id : the id itself, if not ``<rotor_slug>-<command>-<stamp>``.
     info : static facts about the run (rotor, scheme, engine, argv...), logged
         at ``run/info`` with the status.
     """
 
-    def __init__(self, path: str | Path, command: str, rotor_slug: str, stamp: str, info: dict):
+    def __init__(self, path: str | Path, command: str, rotor_slug: str, stamp: str, info: dict,
+                 recording_id: str | None = None):
         self.path = Path(path)
         self.command = command
-        self.recording_id = f"{rotor_slug}-{command}-{stamp}"
+        self.recording_id = recording_id or f"{rotor_slug}-{command}-{stamp}"
         self.info = {"command": command, "recording_id": self.recording_id, "started_utc": stamp, **info}
         self.layout = Layout()
         self.latest = 0.0    # the latest run time logged (s): where run-level events go
@@ -99,10 +102,14 @@ class RunLog:
         self._closed = False
         self.rec = rr.RecordingStream(application_id=APPLICATION_ID, recording_id=self.recording_id)
         self.rec.save(self.path)
-        self.rec.send_recording_name(f"{info.get('rotor', rotor_slug)}: {command} {stamp}")
-        self._log_info()
-        self.event(f"{command} started", time=0.0)
-        self.rec.flush()
+        try:
+            self.rec.send_recording_name(f"{info.get('rotor', rotor_slug)}: {command} {stamp}")
+            self._log_info()
+            self.event(f"{command} started", time=0.0)
+            self.rec.flush()
+        except BaseException as err:      # e.g. Ctrl-C right now: still a complete file
+            self.__exit__(type(err), err, None)
+            raise
 
     def _log_info(self) -> None:
         self.rec.log(INFO, rr.AnyValues(status=self.status, **self.info), static=True)

@@ -149,12 +149,16 @@ class Flexibility:
         full[self._free] = b.reshape(self.n_dof, -1)
         fz, fpsi = full[0::2], full[1::2]
         z, psi = self._kinematics(*self._equilibrium(fz, fpsi))
+        # Element-wise sums, no BLAS: tiny threaded products stall when the cores are busy.
         rhs = np.concatenate([self._scale[:, None] * z[self._nodes], fz.sum(axis=0, keepdims=True),
-                              self._x[None] @ fz + fpsi.sum(axis=0, keepdims=True)])
-        sol = self._system @ rhs
-        reaction, shift, tilt = sol[:-2], sol[-2], sol[-1]
-        full[0::2] = z + (shift - self._hz @ reaction + self._x[:, None] * tilt)
-        full[1::2] = psi + (tilt - self._hpsi @ reaction)
+                              (self._x[:, None] * fz).sum(axis=0, keepdims=True) + fpsi.sum(axis=0, keepdims=True)])
+        sol = (self._system[:, :, None] * rhs[None]).sum(axis=1)
+        z += sol[-2] + self._x[:, None] * sol[-1]
+        psi += sol[-1]
+        for j, reaction in enumerate(sol[:-2]):
+            z -= self._hz[:, j:j + 1] * reaction
+            psi -= self._hpsi[:, j:j + 1] * reaction
+        full[0::2], full[1::2] = z, psi
         return full[self._free].reshape(b.shape)
 
     def stiffness(self, y: np.ndarray) -> np.ndarray:

@@ -10,7 +10,8 @@ UNDAMPED = "verification/cases/ganguly2016-ex2-m12.toml"
 
 
 def _run(capsys, *argv):
-    code = main(list(argv))
+    argv = list(argv) + ([] if "--no-log" in argv else ["--no-log"])   # run logs are tested in test_rrlog_cli
+    code = main(argv)
     out, err = capsys.readouterr()
     return code, out, err
 
@@ -97,3 +98,14 @@ def test_constant_speed_run(capsys):
     code, out, _ = _run(capsys, "runup", DAMPED, "--from", "200", "--to", "200", "--duration", "0.2",
                         "--json", "--engine", "python")
     assert code == 0 and json.loads(out)["duration"] == pytest.approx(0.2)
+
+
+@pytest.mark.parametrize("scheme", ["consistent", "lumped1", "lumped2"])
+def test_verify_through_the_fmu(capsys, scheme):
+    """Issue 4: the artefact a user ships is the one verified — the default engine runs the
+    run-ups through the exported FMU (fmpy master); Example 2 modes 1-2, ratios +1 and -1, every
+    error below 0.2 %."""
+    code, out, _ = _run(capsys, "verify", DAMPED, "--scheme", scheme, "--modes", "2", "--json", "--no-log")
+    doc = json.loads(out)
+    assert code == 0 and doc["engine"] == "fmu" and doc["pass"] is True
+    assert len(doc["checks"]) == 4 and all(abs(c["error_pct"]) < 0.2 for c in doc["checks"])

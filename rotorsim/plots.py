@@ -5,13 +5,12 @@ never through ``pyplot``'s global state, and saved atomically.
 """
 from __future__ import annotations
 
-import os
-import tempfile
 from pathlib import Path
 
 import numpy as np
 from matplotlib.figure import Figure
 
+from .atomicfile import atomic_write
 from .campbell import CampbellDiagram
 
 FORWARD_COLOUR = "tab:blue"
@@ -103,12 +102,4 @@ def save_figure(fig: Figure, path: str | Path) -> Path:
     """Write ``fig`` to ``path`` atomically (a complete file or none)."""
     path = Path(path)
     fmt = path.suffix.lstrip(".") or "png"
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent or ".")
-    try:
-        with os.fdopen(fd, "wb") as fh:
-            fig.savefig(fh, format=fmt, dpi=120)
-        os.replace(tmp, path)
-    except BaseException:
-        os.unlink(tmp)
-        raise
-    return path
+    return atomic_write(path, lambda fh: fig.savefig(fh, format=fmt, dpi=120))

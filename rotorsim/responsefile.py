@@ -7,32 +7,19 @@ written beside its target and renamed into place.
 """
 from __future__ import annotations
 
-import os
-import tempfile
 from pathlib import Path
 
 import numpy as np
 
+from .atomicfile import atomic_write
 from .transient import RunupResult
-
-
-def _atomic(path: Path, write) -> Path:
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
-    try:
-        with os.fdopen(fd, "wb") as fh:
-            write(fh)
-        os.replace(tmp, path)
-    except BaseException:
-        os.unlink(tmp)
-        raise
-    return path
 
 
 def write_response(result: RunupResult, path: str | Path) -> Path:
     """Write ``result`` to ``path`` (.csv or .npz)."""
     path = Path(path)
     if path.suffix == ".npz":
-        return _atomic(path, lambda fh: np.savez(fh, t=result.t, speed=result.speed, angle=result.angle,
+        return atomic_write(path, lambda fh: np.savez(fh, t=result.t, speed=result.speed, angle=result.angle,
                                                  nodes=result.nodes, positions=result.positions, z=result.z,
                                                  rotor=result.rotor, scheme=result.scheme))
     names = ["t", "speed", "angle"] + [f"{c}_{n}" for n in result.nodes for c in "xy"]
@@ -41,5 +28,5 @@ def write_response(result: RunupResult, path: str | Path) -> Path:
         cols += [result.z[:, j].real, result.z[:, j].imag]
     where = ", ".join(f"node {n} at {p:g} m" for n, p in zip(result.nodes, result.positions))
     header = f"{result.rotor} ({result.scheme}); {where}\n" + ",".join(names)
-    return _atomic(path, lambda fh: np.savetxt(fh, np.column_stack(cols), delimiter=",", header=header,
+    return atomic_write(path, lambda fh: np.savetxt(fh, np.column_stack(cols), delimiter=",", header=header,
                                                fmt="%.10g"))

@@ -170,7 +170,7 @@ def test_a_failing_write_leaves_no_half_written_fmu(model, tmp_path, monkeypatch
 
     original = zipfile.ZipFile.writestr
     monkeypatch.setattr(zipfile.ZipFile, "writestr", failing)
-    with pytest.raises(OSError, match="disk full"):
+    with pytest.raises(FMUBuildError, match="cannot write the FMU to .*disk full"):
         build_fmu(model, target, EXCITATIONS, internal_step=1e-4)
     assert target.read_bytes() == b"the old FMU"
     assert [p.name for p in tmp_path.iterdir()] == ["rotor.fmu"]

@@ -33,6 +33,7 @@ from importlib.metadata import PackageNotFoundError, version
 from pathlib import Path
 
 from ..assembly import Model
+from ..atomicfile import atomic_write
 from . import model_description, resource
 from .errors import FMUBuildError, FMUInputError
 from .parameters import FMUParameters, default_internal_step
@@ -147,19 +148,11 @@ def build_fmu(model: Model, path, excitations, observe=None, internal_step: floa
 
 
 def _write_atomically(path: Path, files: dict[str, bytes]) -> None:
+    def write(fh):
+        with zipfile.ZipFile(fh, "w", compression=zipfile.ZIP_DEFLATED) as zf:
+            for name, content in files.items():
+                zf.writestr(name, content)
     try:
-        fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
+        atomic_write(path, write)
     except OSError as e:
         raise FMUBuildError(f"cannot write the FMU to {path}: {e}") from e
-    try:
-        with os.fdopen(fd, "wb") as f:
-            with zipfile.ZipFile(f, "w", compression=zipfile.ZIP_DEFLATED) as zf:
-                for name, content in files.items():
-                    zf.writestr(name, content)
-            f.flush()
-            os.fsync(f.fileno())
-        os.chmod(tmp, 0o644)
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise

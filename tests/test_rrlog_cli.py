@@ -126,9 +126,10 @@ def test_failure_during_verify_leaves_a_finalized_log(tmp_path, monkeypatch):
     assert rec.events()[-1][1:] == ("ERROR", "run failed: RuntimeError: engine broke")
 
 
-def test_ctrl_c_during_a_run_leaves_a_finalized_log(tmp_path):
-    """A real process gets SIGINT while it integrates a 30 s run-up: exit 130, `rerun rrd verify`
-    exit 0, and the recording reads back with status 'interrupted'."""
+@pytest.mark.parametrize("signum", [signal.SIGINT, signal.SIGTERM])
+def test_ctrl_c_during_a_run_leaves_a_finalized_log(tmp_path, signum):
+    """A real process gets SIGINT (Ctrl-C) or SIGTERM while it integrates a 30 s run-up: exit 130,
+    `rerun rrd verify` exit 0, and the recording reads back with status 'interrupted'."""
     log = tmp_path / "interrupted.rrd"
     env = {**os.environ, "PYTHONPATH": str(ROOT)}
     argv = [sys.executable, "-m", "rotorsim.cli", "runup", CASE, "--from", "280", "--to", "340", "--rate", "2",
@@ -141,7 +142,7 @@ def test_ctrl_c_during_a_run_leaves_a_finalized_log(tmp_path):
             time.sleep(0.05)
         time.sleep(0.5)
         assert proc.poll() is None, "the run ended before it could be interrupted"
-        proc.send_signal(signal.SIGINT)
+        proc.send_signal(signum)
         out, err = proc.communicate(timeout=60)
     finally:
         if proc.poll() is None:

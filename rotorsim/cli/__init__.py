@@ -7,6 +7,7 @@ is written.
 from __future__ import annotations
 
 import argparse
+import signal
 import sys
 
 from ..model import RotorInputError
@@ -32,8 +33,13 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+def _terminate(signum, frame):
+    raise KeyboardInterrupt   # SIGTERM ends a run as Ctrl-C does: output files are finalized
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = build_parser()
+    previous = signal.signal(signal.SIGTERM, _terminate)
     try:
         args = parser.parse_args(argv)
         return args.run(args) or 0
@@ -43,6 +49,8 @@ def main(argv: list[str] | None = None) -> int:
     except KeyboardInterrupt:
         print("rotorsim: interrupted", file=sys.stderr)
         return 130
+    finally:
+        signal.signal(signal.SIGTERM, previous)
 
 
 if __name__ == "__main__":

@@ -185,7 +185,7 @@ def simulate(model: Model, profile: SpeedProfile, excitations: list[Excitation],
     speed, angle = profile.speed(t), profile.angle(t)
     accel = np.concatenate([[profile.accel(0.0)], profile.accel((t[:-1] + t[1:]) / 2)])
     dofs, forces = _force_table(model, excitations, t, speed, accel, angle)
-    nodes = np.array(sorted(set(observe)) if observe is not None else _default_nodes(model, excitations))
+    nodes = np.array(sorted(set(observe)) if observe is not None else default_nodes(model, excitations))
     obs_dof = [model.z_dof(n) for n in nodes]
     cols = np.array([i for i, d in enumerate(obs_dof) if d is not None], dtype=int)
     rows = np.array([d for d in obs_dof if d is not None], dtype=int)
@@ -217,6 +217,7 @@ def simulate(model: Model, profile: SpeedProfile, excitations: list[Excitation],
                        model.node_positions[nodes], zrec, shapes_t, shapes, float(dt))
 
 
-def _default_nodes(model: Model, excitations) -> list[int]:
+def default_nodes(model: Model, excitations) -> list[int]:
+    """The disc nodes and the excitation nodes: what a run observes when it is not told."""
     rotor = model.rotor
     return sorted({rotor.node_at(d.at) for d in rotor.discs} | {rotor.node_at(e.at) for e in excitations})

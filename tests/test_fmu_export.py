@@ -148,7 +148,6 @@ def test_default_internal_step_follows_the_second_natural_frequency():
 def test_no_compiler_is_a_clear_error_and_leaves_the_target_alone(model, tmp_path, monkeypatch):
     target = tmp_path / "rotor.fmu"
     target.write_bytes(b"the old FMU")
-    monkeypatch.setattr(export, "_compiled", {})
     monkeypatch.delenv("CC", raising=False)
     monkeypatch.setattr(export.shutil, "which", lambda name: None)
     with pytest.raises(FMUBuildError, match="no C compiler found"):

@@ -9,5 +9,5 @@ def engine_function(name: str):
     if name == "python":
         from ..transient import simulate
         return simulate
-    from ..fmu.master import simulate_fmu
-    return simulate_fmu
+    from ..fmu.master import FMUEngine
+    return FMUEngine()   # compiles the FMU's C library once for all the command's runs

@@ -21,7 +21,6 @@ Examples
 """
 from __future__ import annotations
 
-import hashlib
 import logging
 import os
 import re
@@ -34,6 +33,7 @@ from pathlib import Path
 
 from ..assembly import Model
 from ..atomicfile import atomic_write
+from ..transient import default_nodes
 from . import model_description, resource
 from .errors import FMUBuildError, FMUInputError
 from .parameters import FMUParameters, default_internal_step
@@ -47,7 +47,6 @@ HEADERS = ("internal.h", "model.h", "band.h", "resource.h",
            "fmi2Functions.h", "fmi2FunctionTypes.h", "fmi2TypesPlatform.h")
 CFLAGS = ("-std=c99", "-O2", "-Wall", "-Wextra", "-Werror", "-fPIC", "-shared", "-fvisibility=hidden",
           "-ffp-contract=off")
-_compiled: dict[str, bytes] = {}
 
 
 def find_compiler() -> str:
@@ -67,18 +66,9 @@ def platform() -> tuple[str, str]:
 
 
 def compile_binary(compiler: str | None = None) -> bytes:
-    """The FMU's shared library, compiled from ``c/`` (cached per compiler and source content)."""
+    """The FMU's shared library, compiled from ``c/`` (it does not depend on the model: a caller
+    building many FMUs compiles once and passes the bytes to :func:`build_fmu`)."""
     compiler = compiler or find_compiler()
-    digest = hashlib.sha256(compiler.encode())
-    for name in SOURCES + HEADERS:
-        digest.update((C_DIR / name).read_bytes())
-    key = digest.hexdigest()
-    if key not in _compiled:
-        _compiled[key] = _compile(compiler)
-    return _compiled[key]
-
-
-def _compile(compiler: str) -> bytes:
     with tempfile.TemporaryDirectory(prefix="rotorsim-cc-") as tmp:
         out = Path(tmp) / "fmu.so"
         cmd = [compiler, *CFLAGS, *(str(C_DIR / s) for s in SOURCES), "-o", str(out), "-lm"]
@@ -95,12 +85,6 @@ def model_identifier(path: Path) -> str:
     return ident if not ident[0].isdigit() else "_" + ident
 
 
-def default_nodes(model: Model, excitations) -> list[int]:
-    """The disc nodes and the excitation nodes (the observed nodes when none are given)."""
-    rotor = model.rotor
-    return sorted({rotor.node_at(d.at) for d in rotor.discs} | {rotor.node_at(e.at) for e in excitations})
-
-
 def _labels(model: Model, nodes, excitations) -> list[str]:
     rotor = model.rotor
     discs = {rotor.node_at(d.at) for d in rotor.discs}
@@ -115,7 +99,8 @@ def _package_version() -> str:
         return "unknown"
 
 
-def build_fmu(model: Model, path, excitations, observe=None, internal_step: float | None = None) -> Path:
+def build_fmu(model: Model, path, excitations, observe=None, internal_step: float | None = None,
+              binary: bytes | None = None) -> Path:
     """Write the FMU of ``model`` to ``path`` (atomically) and return the path.
 
     Parameters
@@ -123,6 +108,7 @@ def build_fmu(model: Model, path, excitations, observe=None, internal_step: floa
     excitations : the forces, at most one of each kind; they set the parameters' defaults.
     observe : nodes with outputs x_i, y_i, amplitude_i (default: disc and excitation nodes).
     internal_step : the default internal step (s); by default ``default_internal_step(model)``.
+    binary : the shared library from :func:`compile_binary` (default: compile it now).
     """
     path = Path(path)
     step = default_internal_step(model) if internal_step is None else internal_step
@@ -141,7 +127,7 @@ def build_fmu(model: Model, path, excitations, observe=None, internal_step: floa
                     f"{model.n_dof} complex DOF, run-up response in complex coordinates")
     plat, ext = platform()
     files = {"modelDescription.xml": xml, "resources/rotor.bin": data,
-             f"binaries/{plat}/{ident}{ext}": compile_binary()}
+             f"binaries/{plat}/{ident}{ext}": binary or compile_binary()}
     files |= {f"sources/{name}": (C_DIR / name).read_bytes() for name in SOURCES + HEADERS}
     _write_atomically(path, files)
     return path

@@ -38,7 +38,8 @@ from ..profiles import SpeedProfile
 from ..transient import RunupResult, TransientError
 from . import variables as v
 from .errors import FMUInputError
-from .export import build_fmu, default_nodes
+from ..transient import default_nodes
+from .export import build_fmu, compile_binary
 from .parameters import FMUParameters
 from .resource import model_bands, node_dof_map, unpack
 from .slave import RotorSlave, observed_nodes, output_vrs_of, unzipped_resource
@@ -80,7 +81,8 @@ def _check_fmu(fmu_path, model: Model, description, nodes) -> None:
 
 
 def simulate_fmu(model: Model, profile: SpeedProfile, excitations, dt: float, observe=None, snapshots: int = 0,
-                 progress=None, fmu_path=None, output_interval: float | None = None) -> RunupResult:
+                 progress=None, fmu_path=None, output_interval: float | None = None,
+                 binary: bytes | None = None) -> RunupResult:
     """Run up from rest over the whole profile through the FMU, internal step ``dt``.
 
     Parameters
@@ -91,6 +93,8 @@ def simulate_fmu(model: Model, profile: SpeedProfile, excitations, dt: float, ob
         for, and every node when ``snapshots`` > 0.
     output_interval : the communication step H (default ``dt``); results are
         recorded at every communication point (``result.t``), ``result.dt`` is ``dt``.
+    binary : the FMU's compiled library (:func:`~rotorsim.fmu.export.compile_binary`) when
+        building one; :class:`FMUEngine` keeps it for many runs.
 
     Raises
     ------
@@ -105,7 +109,8 @@ def simulate_fmu(model: Model, profile: SpeedProfile, excitations, dt: float, ob
     wanted = list(range(model.rotor.n_nodes)) if snapshots else nodes
     with tempfile.TemporaryDirectory(prefix="rotorsim-run-") as tmp:
         if fmu_path is None:
-            fmu_path = build_fmu(model, Path(tmp) / "rotor.fmu", excitations, observe=wanted, internal_step=dt)
+            fmu_path = build_fmu(model, Path(tmp) / "rotor.fmu", excitations, observe=wanted, internal_step=dt,
+                                 binary=binary)
         with RotorSlave(fmu_path) as slave:
             _check_fmu(fmu_path, model, slave.description, wanted)
             return _run(slave, model, profile, params, nodes, snapshots, progress, interval)
@@ -145,3 +150,17 @@ def _run(slave: RotorSlave, model: Model, profile: SpeedProfile, params: FMUPara
     shapes_arr = np.array(shapes, dtype=complex).reshape(len(shapes), model.rotor.n_nodes)
     return RunupResult(model.rotor.name, model.scheme, t, speed, angle, np.array(nodes, dtype=int),
                        model.node_positions[nodes], zrec, np.array(shapes_t), shapes_arr, params.internal_step)
+
+
+class FMUEngine:
+    """:func:`simulate_fmu` for many runs: it compiles the FMU's library once, at its first run,
+    and keeps it (the library does not depend on the model).  Owned by its caller, e.g. one
+    command or one verification; ``engine(model, profile, excitations, dt, ...)``."""
+
+    def __init__(self):
+        self.binary: bytes | None = None
+
+    def __call__(self, model: Model, profile: SpeedProfile, excitations, dt: float, **options) -> RunupResult:
+        if self.binary is None and options.get("fmu_path") is None:
+            self.binary = compile_binary()
+        return simulate_fmu(model, profile, excitations, dt, binary=self.binary, **options)

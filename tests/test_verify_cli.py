@@ -69,6 +69,10 @@ def test_verify_undamped_rotor_asks_for_damping(capsys):
     (["--from", "250", "--to", "350", "--rate", "20", "--node", "0.9"], "outside the shaft"),
     (["--from", "250", "--to", "350", "--rate", "20", "--node", "0.6"], "pinned"),
     (["--from", "250", "--to", "350"], "--rate A or --duration T"),
+    (["--rate", "20"], "give --from W0 and --to W1"),
+    (["--from", "250", "--to", "350", "--table", "t.csv"], "drop --from/--to"),
+    (["--from", "250", "--to", "350", "--rate", "20", "--out", "/tmp"], "choose a .csv or .npz file"),
+    (["--from", "250", "--to", "350", "--rate", "20", "--out", "/"], "choose a .csv or .npz file"),
     (["--from", "250", "--to", "350", "--rate", "20", "--out", "/nonexistent/r.csv"], "does not exist"),
 ])
 def test_runup_bad_input(capsys, argv, message):
@@ -109,3 +113,25 @@ def test_verify_through_the_fmu(capsys, scheme):
     doc = json.loads(out)
     assert code == 0 and doc["engine"] == "fmu" and doc["pass"] is True
     assert len(doc["checks"]) == 4 and all(abs(c["error_pct"]) < 0.2 for c in doc["checks"])
+
+
+def test_runup_from_a_speed_table(capsys, tmp_path):
+    """A user-supplied (t, speed) table: run up 280 -> 340 rad/s, hold, run down; the response
+    file's speed column follows the table exactly (linear interpolation between rows)."""
+    import numpy as np
+    table = tmp_path / "profile.csv"
+    table.write_text("# t, speed\n0, 280\n1.5, 340\n1.7, 340\n2.5, 300\n")
+    out_file = tmp_path / "r.npz"
+    code, out, _ = _run(capsys, "runup", DAMPED, "--table", str(table), "--out", str(out_file), "--json",
+                        "--engine", "python")
+    data = np.load(out_file)
+    assert code == 0 and json.loads(out)["duration"] == pytest.approx(2.5)
+    assert np.allclose(data["speed"], np.interp(data["t"], [0, 1.5, 1.7, 2.5], [280, 340, 340, 300]))
+
+
+def test_runup_out_that_is_a_folder(capsys, tmp_path):
+    folder = tmp_path / "out.csv"
+    folder.mkdir()
+    code, out, err = _run(capsys, "runup", DAMPED, "--from", "250", "--to", "350", "--rate", "20",
+                          "--out", str(folder))
+    assert code == 2 and "is a folder" in err and err.count("\n") == 1

@@ -10,11 +10,12 @@ import argparse
 import signal
 import sys
 
+from ..fmu.errors import FMUBuildError, FMUCallError
 from ..model import RotorInputError
-from . import eigen_cmds, inspect_cmds, time_cmds
+from . import eigen_cmds, fmu_cmds, inspect_cmds, time_cmds
 from .common import UsageError
 
-COMMAND_MODULES = (eigen_cmds, time_cmds, inspect_cmds)
+COMMAND_MODULES = (eigen_cmds, time_cmds, fmu_cmds, inspect_cmds)
 
 
 class _Parser(argparse.ArgumentParser):
@@ -43,8 +44,15 @@ def main(argv: list[str] | None = None) -> int:
     try:
         args = parser.parse_args(argv)
         return args.run(args) or 0
-    except (RotorInputError, UsageError) as err:
+    except (RotorInputError, UsageError, FMUBuildError) as err:
         print(f"rotorsim: error: {err}", file=sys.stderr)
+        return 2
+    except FMUCallError as err:
+        print(f"rotorsim: error: {err}", file=sys.stderr)
+        return 1
+    except OSError as err:   # a file that cannot be written (full disk, permissions)
+        name = f"{err.filename}: " if err.filename else ""
+        print(f"rotorsim: error: {name}{err.strerror or err}", file=sys.stderr)
         return 2
     except KeyboardInterrupt:
         print("rotorsim: interrupted", file=sys.stderr)

@@ -4,6 +4,7 @@ from __future__ import annotations
 import json
 import math
 import sys
+from pathlib import Path
 
 import numpy as np
 
@@ -77,3 +78,15 @@ def print_json(doc: dict) -> None:
 
 def speeds_text(values) -> str:
     return "  ".join(f"{v:10.1f}" for v in values) if len(values) else "(none)"
+
+
+def writable_target(flag: str, path, suffixes: tuple[str, ...]) -> Path:
+    """Check an output file before any work: its suffix, its folder, and that it is not a folder."""
+    path = Path(path)
+    if path.suffix not in suffixes:
+        raise UsageError(f"{flag} {path}: choose a {' or '.join(suffixes)} file")
+    if path.is_dir():
+        raise UsageError(f"{flag} {path}: is a folder, not a file")
+    if not path.parent.is_dir():
+        raise UsageError(f"{flag} {path}: folder {path.parent} does not exist")
+    return path

@@ -7,7 +7,8 @@ from ..campbell import campbell, critical_speeds
 from ..eigen import RatioSolver
 from ..plots import campbell_figure, save_figure
 from ..quadratic import SpeedSolver
-from .common import UsageError, add_rotor_args, check_modes, finite_float, load_model, print_json, speeds_text
+from .common import (UsageError, add_rotor_args, check_modes, finite_float, load_model, print_json, speeds_text,
+                     writable_target)
 
 
 def register(sub) -> None:
@@ -82,10 +83,8 @@ def run_campbell(args) -> int:
         raise UsageError(f"--max-speed must be > 0, got {args.max_speed}")
     if args.points < 2:
         raise UsageError(f"--points must be >= 2, got {args.points}")
+    out = writable_target("--out", args.out or f"{Path(args.rotor).stem}-campbell.png", (".png", ".pdf", ".svg"))
     diagram = campbell(model, args.modes, args.max_speed, args.points)
-    out = Path(args.out) if args.out else Path(f"{Path(args.rotor).stem}-campbell.png")
-    if not out.parent.is_dir():
-        raise UsageError(f"--out {out}: folder {out.parent} does not exist")
     save_figure(campbell_figure(diagram), out)
     if args.json:
         print_json({"rotor": diagram.rotor, "scheme": diagram.scheme, "units": "rad/s",

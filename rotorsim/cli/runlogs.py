@@ -18,7 +18,7 @@ import numpy as np
 from ..assembly import Model, assemble
 from ..campbell import campbell, critical_speeds
 from ..eigen import RatioSolver
-from .common import UsageError
+from .common import UsageError, writable_target
 
 LOG_FOLDER = "logs"
 #: Whole-shaft snapshots kept per run for the 3D deflected shape.
@@ -45,12 +45,7 @@ def _target(args, command: str) -> tuple[Path, str, str]:
     rrlog = _rrlog()
     rotor_slug, stamp = rrlog.slug(Path(args.rotor).stem), rrlog.utc_stamp()
     if args.log:
-        path = Path(args.log)
-        if path.suffix != ".rrd":
-            raise UsageError(f"--log {path}: choose a .rrd file")
-        if not path.parent.is_dir():
-            raise UsageError(f"--log {path}: folder {path.parent} does not exist")
-        return path, rotor_slug, stamp
+        return writable_target("--log", args.log, (".rrd",)), rotor_slug, stamp
     return rrlog.default_path(LOG_FOLDER, rotor_slug, command, stamp), rotor_slug, stamp
 
 

@@ -3,40 +3,32 @@ from __future__ import annotations
 
 import sys
 import time
-from pathlib import Path
 
 import numpy as np
 
-from ..excitation import BackwardForce, RatioForce, Unbalance
 from ..profiles import ProfileError, SpeedProfile
 from ..timestep import default_dt, speed_limit
 from ..transient import TransientError
-from .common import UsageError, add_rotor_args, finite_float, load_model, print_json
-from .engines import ENGINES, engine_function
+from .common import UsageError, add_rotor_args, finite_float, load_model, print_json, writable_target
 from ..responsefile import write_response
+from .engines import ENGINES, engine_function
+from .excitation_args import add_excitation_args, excitation_from_args
 from .progress import ProgressBar
 from .runlogs import Session, add_log_args
-
-EXCITATIONS = "unbalance|backward|ratio:N"
-
 
 def register(sub) -> None:
     p = sub.add_parser("runup", help="simulate a run-up (or run-down, or constant speed) in time")
     add_rotor_args(p, modes=False)
-    p.add_argument("--from", dest="start", type=finite_float, required=True, metavar="W0",
+    p.add_argument("--from", dest="start", type=finite_float, metavar="W0",
                    help="spin speed at the start (rad/s)")
-    p.add_argument("--to", dest="stop", type=finite_float, required=True, metavar="W1",
+    p.add_argument("--to", dest="stop", type=finite_float, metavar="W1",
                    help="spin speed at the end (rad/s)")
     how = p.add_mutually_exclusive_group()
     how.add_argument("--rate", type=finite_float, metavar="A", help="sweep rate (rad/s^2, > 0)")
     how.add_argument("--duration", type=finite_float, metavar="T", help="duration (s)")
     how.add_argument("--table", metavar="FILE.csv",
                      help="speed profile as rows 't, speed' (s, rad/s) instead of --from/--to ramp")
-    p.add_argument("--excitation", default="unbalance", metavar=EXCITATIONS,
-                   help="unbalance (forward, n = +1), backward (n = -1) or ratio:N (default: unbalance)")
-    p.add_argument("--amplitude", type=finite_float, help="unbalance me (kg m, default 1e-4) or force (N, default 1)")
-    p.add_argument("--node", type=finite_float, metavar="AT",
-                   help="axial position (m) of the excitation (default: the first disc)")
+    add_excitation_args(p)
     p.add_argument("--dt", type=finite_float, help="time step (s; default: omega h = 0.03 at the top speed)")
     p.add_argument("--engine", choices=ENGINES, default=ENGINES[0], help=f"simulator (default: {ENGINES[0]})")
     p.add_argument("--out", metavar="FILE", help="write the response (.csv or .npz)")
@@ -58,23 +50,6 @@ def register(sub) -> None:
     p.set_defaults(run=run_verify)
 
 
-def parse_excitation(text: str, at: float, amplitude: float | None):
-    if text == "unbalance":
-        return Unbalance(at, 1e-4 if amplitude is None else amplitude)
-    amplitude = 1.0 if amplitude is None else amplitude
-    if text == "backward":
-        return BackwardForce(at, amplitude)
-    if text.startswith("ratio:"):
-        try:
-            ratio = float(text[6:])
-        except ValueError:
-            ratio = float("nan")
-        if not np.isfinite(ratio) or ratio == 0:
-            raise UsageError(f"--excitation {text}: N must be a non-zero number")
-        return RatioForce(at, amplitude, ratio)
-    raise UsageError(f"--excitation: unknown excitation {text!r}; choose {EXCITATIONS}")
-
-
 def _read_table(path: str) -> SpeedProfile:
     try:
         rows = np.loadtxt(path, delimiter=",", ndmin=2, comments="#")
@@ -92,7 +67,11 @@ def _read_table(path: str) -> SpeedProfile:
 
 def _profile(args) -> SpeedProfile:
     if args.table:
+        if args.start is not None or args.stop is not None:
+            raise UsageError("--table gives the whole speed profile: drop --from/--to")
         return _read_table(args.table)
+    if args.start is None or args.stop is None:
+        raise UsageError("give --from W0 and --to W1 (or --table FILE)")
     if args.start < 0 or args.stop < 0:
         raise UsageError(f"--from/--to: spin speeds must be >= 0, got {min(args.start, args.stop)}")
     if args.rate is None and args.duration is None:
@@ -113,21 +92,11 @@ def run_runup(args) -> int:
         raise UsageError(f"spin speed {top:g} rad/s is beyond the model's valid range (up to {limit:.4g} rad/s, "
                          "a third of its highest natural frequency); refine the mesh")
     rotor = model.rotor
-    if args.node is None and not rotor.discs:
-        raise UsageError("--node: the rotor has no disc; say where the excitation acts")
-    at = args.node if args.node is not None else rotor.discs[0].at
-    excitation = parse_excitation(args.excitation, at, args.amplitude)
-    node = rotor.node_at(at, item="--node")
-    if model.z_dof(node) is None:
-        raise UsageError(f"--node {at}: node {node} is pinned; choose a node that moves")
+    excitation, node = excitation_from_args(args, model)
     dt = args.dt if args.dt is not None else default_dt(model, top, excitation.ratio)
     if dt <= 0:
         raise UsageError(f"--dt must be > 0, got {dt}")
-    out = Path(args.out) if args.out else None
-    if out is not None and out.suffix not in (".csv", ".npz"):
-        raise UsageError(f"--out {out}: choose a .csv or .npz file")
-    if out is not None and not out.parent.is_dir():
-        raise UsageError(f"--out {out}: folder {out.parent} does not exist")
+    out = writable_target("--out", args.out, (".csv", ".npz")) if args.out else None
     start = time.perf_counter()
     with Session(args, "runup", rotor, {"engine": args.engine, "excitation": args.excitation}) as logs:
         simulate = logs.engine(engine_function(args.engine))

@@ -1,0 +1,35 @@
+"""``rotorsim fmu``: export the rotor as an FMI 2.0 co-simulation FMU."""
+from __future__ import annotations
+
+from ..fmu.export import build_fmu
+from ..fmu.parameters import default_internal_step
+from .common import UsageError, add_rotor_args, finite_float, load_model, print_json, writable_target
+from .excitation_args import add_excitation_args, excitation_from_args
+
+
+def register(sub) -> None:
+    p = sub.add_parser("fmu", help="export the rotor as an FMI 2.0 co-simulation FMU (C, compiled here)")
+    add_rotor_args(p, modes=False)
+    p.add_argument("-o", "--out", required=True, metavar="FILE.fmu", help="the FMU to write")
+    add_excitation_args(p)
+    p.add_argument("--internal-step", type=finite_float, metavar="H",
+                   help="default internal step (s; default: omega h = 0.03 for the two lowest modes)")
+    p.set_defaults(run=run_fmu)
+
+
+def run_fmu(args) -> int:
+    model = load_model(args)
+    out = writable_target("--out", args.out, (".fmu",))
+    excitation, node = excitation_from_args(args, model)
+    step = default_internal_step(model) if args.internal_step is None else args.internal_step
+    if not step > 0:
+        raise UsageError(f"--internal-step must be > 0, got {step}")
+    build_fmu(model, out, [excitation], internal_step=step)
+    doc = {"rotor": model.rotor.name, "scheme": model.scheme, "fmu": str(out), "excitation": args.excitation,
+           "node_at": float(model.node_positions[node]), "internal_step": step, "n_dof": model.n_dof}
+    if args.json:
+        print_json(doc)
+    else:
+        print(f"{model.rotor.name} ({model.scheme}): FMU written to {out} "
+              f"({model.n_dof} complex DOF, {args.excitation} at {doc['node_at']:g} m, internal step {step:.3g} s)")
+    return 0

@@ -167,10 +167,14 @@ class Flexibility:
 
 
 def _scaled(shapes: np.ndarray, model: Model) -> np.ndarray:
+    """Each column divided by its largest z (by its largest slope if it has no displacement)."""
     z_rows = np.flatnonzero(model.free % 2 == 0)
-    z = shapes[z_rows]
-    pick = np.abs(z).argmax(axis=0)
-    return shapes / z[pick, np.arange(shapes.shape[1])]
+    cols = np.arange(shapes.shape[1])
+    z = shapes[z_rows] if len(z_rows) else np.zeros((1, shapes.shape[1]))
+    pick_z = np.abs(z).argmax(axis=0)
+    pick_all = np.abs(shapes).argmax(axis=0)
+    scale = np.where(np.abs(z[pick_z, cols]) > 0, z[pick_z, cols], shapes[pick_all, cols])
+    return shapes / scale
 
 
 class RatioSolver:

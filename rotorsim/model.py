@@ -203,6 +203,14 @@ class Rotor:
             where = "no supports" if not held else "one support point alone"
             raise RotorInputError(f"not supported: rigid-body motion ({where}; "
                                   "a rotor needs lateral restraint at two or more points)")
+        seen = {}
+        for i, s in enumerate(self.supports, 1):
+            node = self.node_at(s.at)
+            if node in seen:
+                raise RotorInputError(f"at = {s.at!r} is the node of support {seen[node]} too; "
+                                      "give each node one support (add spring stiffnesses into one)",
+                                      f"support {i}")
+            seen[node] = i
 
     @property
     def length(self) -> float:

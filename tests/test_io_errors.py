@@ -96,6 +96,9 @@ CASES = {
     "material value": (edited("E = 2.0e11", "E = 0.0"), "material: E must be > 0, got 0.0"),
     "section material": (edited("diameter = 0.015", "diameter = 0.015\nmaterial = { E = -1.0, rho = 7810.0 }"),
                          "section 1: material: E must be > 0, got -1.0"),
+    "two supports on one node": (GOOD + '[[support]]\nat = 0.0\ntype = "spring"\nk = 1e6\n',
+                                 "support 3: at = 0.0 is the node of support 1 too; give each node one "
+                                 "support (add spring stiffnesses into one)"),
     "spring k on pinned": (edited(RIGHT_SUPPORT, RIGHT_SUPPORT + "\nk = 1e6"),
                            "support 2: k and c apply to spring supports, not to pinned ones"),
 }

@@ -135,3 +135,15 @@ def test_runup_out_that_is_a_folder(capsys, tmp_path):
     code, out, err = _run(capsys, "runup", DAMPED, "--from", "250", "--to", "350", "--rate", "20",
                           "--out", str(folder))
     assert code == 2 and "is a folder" in err and err.count("\n") == 1
+
+
+def test_a_peak_at_the_window_edge_fails_the_check():
+    """A check whose run-up peaks at the very start of its window (the start-up transient, not
+    the resonance) fails even when the mean happens to be near the prediction."""
+    from verification.agreement import Check
+    from verification.sweep import SweepPlan
+    plan = SweepPlan(low=290.0, high=330.0, rate=10.0, dt=1e-4, sweep_shift=0.01)
+    inside = Check(1, 1.0, 310.0, 0.01, 310.0, 313.0, 307.0, 0.5, 0.2, plan, ())
+    edge = Check(1, 1.0, 310.0, 0.01, 310.0, 329.9, 290.1, 0.5, 0.2, plan, ())
+    assert inside.passed and inside.peaks_inside
+    assert abs(edge.error_pct) < 0.5 and not edge.peaks_inside and not edge.passed

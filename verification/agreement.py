@@ -34,6 +34,8 @@ from rotorsim.transient import RunupResult, simulate
 from .sweep import SweepPlan, damping_shift, modal_damping, plan
 
 DEFAULT_TOLERANCE_PCT = 0.5
+#: A peak within this fraction of the window's span from either end fails the check.
+EDGE_FRACTION = 0.05
 REFINE_FACTOR = 4
 REFERENCES = ("same", "refined")
 #: Excitation amplitudes: unbalance me (kg m); force amplitude (N).  The model is linear.
@@ -79,14 +81,22 @@ class Check:
         return 100 * (self.expected / self.predicted - 1)
 
     @property
+    def peaks_inside(self) -> bool:
+        """Both peaks lie inside the sweep window, clear of its ends (a peak at an end is the
+        start-up transient or a neighbouring mode, not this resonance)."""
+        span = self.plan.high - self.plan.low
+        return all(EDGE_FRACTION < (w - self.plan.low) / span < 1 - EDGE_FRACTION
+                   for w in (self.observed_up, self.observed_down))
+
+    @property
     def passed(self) -> bool:
-        return bool(abs(self.error_pct) <= self.tolerance_pct)
+        return bool(abs(self.error_pct) <= self.tolerance_pct and self.peaks_inside)
 
     def to_dict(self) -> dict:
         return {"mode": self.mode, "ratio": self.ratio, "direction": self.direction,
                 "predicted": self.predicted, "observed_up": self.observed_up,
                 "observed_down": self.observed_down, "observed": self.observed,
-                "error_pct": self.error_pct, "pass": self.passed,
+                "error_pct": self.error_pct, "pass": self.passed, "peaks_inside": self.peaks_inside,
                 "damping_ratio": self.damping_ratio, "damping_shift_pct": self.damping_shift_pct,
                 "expected_peak": self.expected, "node_at": self.at,
                 "window": [self.plan.low, self.plan.high], "rate": self.plan.rate, "dt": self.plan.dt,
@@ -130,6 +140,9 @@ def _mode_node(model: Model, shape: np.ndarray, at: float | None) -> float:
             raise VerificationError(f"--node {at}: node {node} is pinned; choose a node that moves")
         return float(model.node_positions[node])
     z, _ = model.expand(shape)
+    if not np.any(z):
+        raise VerificationError("the mode has no lateral displacement at any free node: "
+                                "a force cannot excite it (refine the mesh)")
     return float(model.node_positions[int(np.argmax(np.abs(z)))])
 
 
@@ -166,7 +179,7 @@ def verify(rotor: Rotor, scheme: str = "consistent", modes: int = 2, ratios=(1.0
     solver = RatioSolver(prediction)
     checks = []
     for n in ratios:
-        whirl = solver.solve(float(n), min(modes + 2, prediction.n_dof - 2))
+        whirl = solver.solve(float(n), max(1, min(modes + 2, prediction.n_dof - 2)))
         if len(whirl.speeds) < modes:
             raise VerificationError(f"ratio {n:g}: only {len(whirl.speeds)} modes have a whirl speed, "
                                     f"{modes} asked for")

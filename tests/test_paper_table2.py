@@ -1,9 +1,10 @@
 """Ganguly, Neogy & Nandi (2016), Example 2, Table 2: every tabulated whirl speed.
 
 The reference numbers are read from the paper's table
-(``shared/reference/ganguly2016-table2.json``), never produced by rotorsim.
+(``verification/reference/ganguly2016-table2.json``, a verbatim copy of the shared reference), never produced by rotorsim.
 """
 import json
+from pathlib import Path
 
 import pytest
 
@@ -65,3 +66,12 @@ def test_runner_missing_table(capsys, tmp_path):
     assert paper.main(["--table", str(tmp_path / "none.json")]) == 2
     captured = capsys.readouterr()
     assert captured.out == "" and len(captured.err.splitlines()) == 1
+
+
+def test_bundled_table_is_the_shared_reference():
+    """The copy of Table 2 in verification/reference/ is the project's shared reference, verbatim
+    (checked wherever shared/ lies beside the repository, as in CI)."""
+    shared = Path(paper.__file__).resolve().parents[2] / "shared" / "reference" / paper.TABLE_NAME
+    if not shared.exists():
+        pytest.skip(f"no shared reference at {shared}")
+    assert (Path(paper.__file__).parent / "reference" / paper.TABLE_NAME).read_bytes() == shared.read_bytes()

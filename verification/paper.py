@@ -2,8 +2,10 @@
 
 Run ``python -m verification.paper [--table PATH]``.  The table is read from
 ``--table``, else ``$ROTORSIM_SHARED/reference/ganguly2016-table2.json``, else
-``<repo>/../shared/reference/ganguly2016-table2.json``.  :func:`compare`
-returns the rows (used by the tests); only :func:`main` prints.
+the copy of the paper's table shipped in ``verification/reference/`` (the
+project's shared reference, copied verbatim; a test checks the two are
+equal where the shared one is present).  :func:`compare` returns the rows
+(used by the tests); only :func:`main` prints.
 """
 from __future__ import annotations
 
@@ -46,11 +48,11 @@ class Row:
 
 
 def table_path(explicit: str | Path | None = None) -> Path:
-    """Where Table 2 is: ``explicit``, else $ROTORSIM_SHARED/reference, else ../shared/reference."""
+    """Where Table 2 is: ``explicit``, else $ROTORSIM_SHARED/reference, else the bundled copy."""
     if explicit is not None:
         return Path(explicit)
     shared = os.environ.get("ROTORSIM_SHARED")
-    base = Path(shared) if shared else Path(__file__).resolve().parents[2] / "shared"
+    base = Path(shared) if shared else Path(__file__).resolve().parent
     return base / "reference" / TABLE_NAME
 
 

@@ -3,7 +3,8 @@
 Prints one table: microseconds per Newmark step (median of 5 runs) for Example 2 (12
 elements) and for the same rotor refined to 96, 504 and 1,008 elements, the growth exponent
 of the cost in the element count, and the wall time of `verify` on the damped Example 2 case
-(modes 1-2, ratios +1 and -1: 8 run-ups).
+(modes 1-2, ratios +1 and -1: 8 run-ups) with the numpy reference and through the FMU
+(its C library compiled once, included).
 
     python benchmarks/transient_bench.py
 """
@@ -48,11 +49,13 @@ def main() -> None:
         print(f"{sizes[-1]:>9} {model.n_dof:>6} {cost:>9.1f}")
     slope = np.polyfit(np.log(sizes[1:]), np.log(costs[1:]), 1)[0]
     print(f"growth exponent (96-1008 elements): {slope:.2f}  (1 = linear)")
+    from rotorsim.fmu import FMUEngine
     from verification import verify
-    start = time.perf_counter()
-    report = verify(rotor, "consistent", modes=2, ratios=(1.0, -1.0))
-    print(f"verify Example 2 (8 run-ups, python engine): {time.perf_counter() - start:.1f} s, "
-          f"pass = {report.passed}")
+    for name, engine in (("python", None), ("fmu", FMUEngine())):
+        start = time.perf_counter()
+        report = verify(rotor, "consistent", modes=2, ratios=(1.0, -1.0), engine=engine)
+        print(f"verify Example 2 (8 run-ups, {name} engine): {time.perf_counter() - start:.1f} s, "
+              f"pass = {report.passed}")
 
 
 if __name__ == "__main__":

@@ -6,6 +6,7 @@ got -0.01``), unknown keys get the closest valid name, an ``at`` off the nodes
 names the two nearest nodes, a rotor left free to move rigidly is "not
 supported: rigid-body motion"; exit status 2, no traceback, nothing else written.
 """
+import json
 import subprocess
 import sys
 from pathlib import Path
@@ -133,8 +134,10 @@ def test_good_file_is_accepted(capsys, tmp_path, monkeypatch):
     """The base file of the cases above is valid (so each case fails only for its own edit)."""
     monkeypatch.chdir(tmp_path)
     Path("rotor.toml").write_text(GOOD)
-    status, out, err = run(capsys, ["critical", "rotor.toml"])
-    assert status == 0 and err == "" and "309.4" in out  # Table 2, consistent, 4 elements, n = +1: 309.3
+    status, out, err = run(capsys, ["critical", "rotor.toml", "--json"])
+    assert status == 0 and err == ""
+    # Table 2, consistent, 4 elements, n = +1: 309.3 rad/s
+    assert abs(json.loads(out)["forward"][0] - 309.3) < 0.15
 
 
 def test_invalid_toml(capsys, tmp_path, monkeypatch):

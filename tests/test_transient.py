@@ -90,14 +90,24 @@ def test_energy_balance_with_acceleration_term(model):
     assert abs(energy(z, v) - e0 - work) < 1e-3 * abs(work)
 
 
-def test_acceleration_term_vanishes_at_constant_speed():
-    """At constant speed dOmega/dt = 0 everywhere in the run (profiles.py), so the
-    -(j/2) dOmega G term is absent; a run-up's rate is seen inside its ramp only."""
-    p = SpeedProfile.constant(300.0, 1.0)
-    t = np.linspace(0, 1, 11)
-    assert np.all(p.accel(t) == 0) and np.all(p.accel(t, left=True) == 0)
-    ramp = SpeedProfile(np.array([0.0, 1.0, 2.0]), np.array([100.0, 200.0, 200.0]))
-    assert ramp.accel(0.5) == 100.0 and ramp.accel(1.5) == 0.0
+def test_acceleration_term_vanishes_at_constant_speed(model, monkeypatch):
+    """The -(j/2) dOmega/dt G term is fed the slope of the speed segment holding each step: exactly
+    0 on a constant-speed segment (the term vanishes, the equation is the formulation's) and the
+    ramp rate inside a ramp, steps rounding onto the breakpoints included."""
+    seen = []
+    original = _Stepper.step
+
+    def spy(self, z, v, a, f, speed, accel):
+        seen.append((speed, accel))
+        return original(self, z, v, a, f, speed, accel)
+
+    monkeypatch.setattr(_Stepper, "step", spy)
+    profile = SpeedProfile(np.array([0.0, 0.07, 0.1, 0.17]), np.array([200.0, 200.0, 230.0, 230.0]))
+    simulate(model, profile, [Unbalance(0.2, 1e-4)], dt=1e-3, observe=[4])
+    t = np.arange(1, len(seen) + 1) * 1e-3
+    accel = np.array([a for _, a in seen])
+    assert np.all(accel[t <= 0.07 + 1e-9] == 0) and np.all(accel[t > 0.1 + 1e-9] == 0)
+    assert np.allclose(accel[(t > 0.07 + 1e-9) & (t <= 0.1 + 1e-9)], 1000.0, rtol=1e-12)
 
 
 def test_ratio_force_drives_its_crossing(model):

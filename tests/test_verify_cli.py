@@ -98,10 +98,17 @@ def test_runup_json_and_response_file(capsys, tmp_path):
     assert 309.3 < doc["peak_speed"] < 320.0   # a run-up peak lags the critical speed 309.3 rad/s
 
 
-def test_constant_speed_run(capsys):
+def test_constant_speed_run(capsys, tmp_path):
+    """--from equal to --to with --duration is a constant-speed run: every sample at that speed,
+    the spin angle Omega t (exact), duration / dt steps."""
+    import numpy as np
+    out_file = tmp_path / "c.npz"
     code, out, _ = _run(capsys, "runup", DAMPED, "--from", "200", "--to", "200", "--duration", "0.2",
-                        "--json", "--engine", "python")
-    assert code == 0 and json.loads(out)["duration"] == pytest.approx(0.2)
+                        "--dt", "1e-4", "--out", str(out_file), "--json", "--engine", "python")
+    doc, data = json.loads(out), np.load(out_file)
+    assert code == 0 and doc["duration"] == pytest.approx(0.2) and doc["steps"] == 2000
+    assert np.all(data["speed"] == 200.0)
+    assert np.allclose(data["angle"], 200.0 * data["t"], rtol=1e-12, atol=1e-12)
 
 
 @pytest.mark.parametrize("scheme", ["consistent", "lumped1", "lumped2"])

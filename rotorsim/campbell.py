@@ -7,6 +7,14 @@ backward ones from n < 0, and branch k is the k-th whirl speed at every ratio
 (absent, NaN, where that ratio has fewer).  The synchronous critical speeds
 are the rays n = +1 (forward) and n = -1 (backward), solved exactly.
 
+Tracking: branch k is the k-th whirl speed at every ratio.  For the
+one-parameter family of symmetric pencils (M - nG, K) eigenvalue crossings
+are not generic (von Neumann & Wigner): close branches veer instead of
+crossing, so the order follows each branch continuously.  Only a rotor with
+a symmetry that uncouples two modes (e.g. symmetric and antisymmetric modes
+of a symmetric rotor) lets branches cross; there the drawn curves are the
+same, but the labels of the two branches swap at the crossing.
+
 By speed (the cross-check): the quadratic problem at each spin speed.
 
 Examples

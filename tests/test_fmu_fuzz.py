@@ -6,7 +6,7 @@ random calls in and out of order with good and bad arguments (bad steps, NaN
 and infinite values, unknown value references, wrong orders of derivatives,
 foreign or freed FMU states, corrupt serialized states, unknown log
 categories), saves, restores, serializes and resets, then frees it.  A model
-of the documented behaviour (rotorsim/fmu/c/fmi2_api.c: the table of states
+of the documented behaviour (rotorsim/fmu/c/fmi2_frame.[ch]: the table of states
 allowing each call, the argument checks, every fmi2Error logged and moving
 the instance to the error state, recovery by fmi2SetFMUstate or fmi2Reset)
 predicts every status; after every step and every recovery the outputs must
@@ -30,7 +30,7 @@ import numpy as np
 OK, WARNING, DISCARD, ERROR = 0, 1, 2, 3
 INST, INIT, STEP, TERM, ERR = 1, 2, 4, 8, 16
 ANY = INST | INIT | STEP | TERM | ERR
-#: States that allow each call (fmi2_api.c's CALLS table, the documented behaviour).
+#: States that allow each call (fmi2_frame.c's frame_calls table, the documented behaviour).
 ALLOWED = {
     "SetDebugLogging": ANY, "SetupExperiment": INST, "EnterInitializationMode": INST,
     "ExitInitializationMode": INIT, "Terminate": STEP, "Reset": ANY,

@@ -42,8 +42,9 @@ from .variables import variables
 log = logging.getLogger(__name__)
 
 C_DIR = Path(__file__).parent / "c"
-SOURCES = ("fmi2_api.c", "model.c", "band.c", "resource.c")
-HEADERS = ("internal.h", "model.h", "band.h", "resource.h",
+SOURCES = ("fmi2_frame.c", "fmi2_api.c", "fmi2_states.c",
+           "model.c", "model_variables.c", "model_step.c", "band.c", "resource.c")
+HEADERS = ("internal.h", "fmi2_frame.h", "model.h", "model_private.h", "band.h", "resource.h",
            "fmi2Functions.h", "fmi2FunctionTypes.h", "fmi2TypesPlatform.h")
 CFLAGS = ("-std=c99", "-O2", "-Wall", "-Wextra", "-Werror", "-fPIC", "-shared", "-fvisibility=hidden",
           "-ffp-contract=off")

@@ -1,0 +1,176 @@
+/* model_variables.c: the model's variables by value reference (model.h):
+ * get, check before set, set; inputs, parameters and outputs. */
+#include <math.h>
+#include <stdio.h>
+
+#include "model_private.h"
+
+static const char *const REAL_NAMES[] = {
+    "speed", "angle", "internal_step", "unbalance_me", "unbalance_phase", "backward_amplitude",
+    "backward_phase", "ratio_amplitude", "ratio_n", "ratio_phase", "damping_alpha", "damping_beta"};
+static const char *const INTEGER_NAMES[] = {"unbalance_node", "backward_node", "ratio_node"};
+
+static double *param_real(RotorParams *p, unsigned vr) {
+    switch (vr) {
+    case VR_INTERNAL_STEP: return &p->internal_step;
+    case VR_UNBALANCE_ME: return &p->unbalance_me;
+    case VR_UNBALANCE_PHASE: return &p->unbalance_phase;
+    case VR_BACKWARD_AMPLITUDE: return &p->backward_amplitude;
+    case VR_BACKWARD_PHASE: return &p->backward_phase;
+    case VR_RATIO_AMPLITUDE: return &p->ratio_amplitude;
+    case VR_RATIO_N: return &p->ratio_n;
+    case VR_RATIO_PHASE: return &p->ratio_phase;
+    case VR_DAMPING_ALPHA: return &p->alpha;
+    case VR_DAMPING_BETA: return &p->beta;
+    default: return NULL;
+    }
+}
+
+static int *param_integer(RotorParams *p, unsigned vr) {
+    switch (vr) {
+    case VR_UNBALANCE_NODE: return &p->unbalance_node;
+    case VR_BACKWARD_NODE: return &p->backward_node;
+    case VR_RATIO_NODE: return &p->ratio_node;
+    default: return NULL;
+    }
+}
+
+static int unknown_real(const Model *m, unsigned vr, char *msg, size_t len) {
+    snprintf(msg, len, "unknown Real value reference %u (Real variables: 0-%d and %d-%d)", vr,
+             VR_LAST_SCALAR_REAL, VR_OUTPUTS, VR_OUTPUTS + 3 * m->d->n_obs - 1);
+    return -1;
+}
+
+static int is_output(const Model *m, unsigned vr) {
+    return vr >= VR_OUTPUTS && vr - VR_OUTPUTS < 3u * (unsigned)m->d->n_obs;
+}
+
+static double z_part(const Model *m, int node, int part) {
+    const int dof = m->d->node_dof[node];
+    if (dof < 0) return 0.0;
+    const cplx z = m->z[dof];
+    return part == 0 ? z.re : part == 1 ? z.im : hypot(z.re, z.im);
+}
+
+int model_get_real(const Model *m, unsigned vr, double *value, char *msg, size_t len) {
+    if (vr == VR_SPEED) *value = m->s.speed;
+    else if (vr == VR_ANGLE) *value = m->s.angle;
+    else if (vr <= VR_LAST_SCALAR_REAL) *value = *param_real((RotorParams *)&m->s.p, vr);
+    else if (is_output(m, vr)) {
+        const unsigned k = vr - VR_OUTPUTS;
+        *value = z_part(m, m->d->observed[k / 3], (int)(k % 3));
+    } else return unknown_real(m, vr, msg, len);
+    return 0;
+}
+
+static int check_param_real(unsigned vr, double v, char *msg, size_t len) {
+    const char *name = REAL_NAMES[vr];
+    if (!isfinite(v)) { snprintf(msg, len, "%s must be finite, got %g", name, v); return -1; }
+    if (vr == VR_INTERNAL_STEP && !(v > 0)) {
+        snprintf(msg, len, "Expected internal_step > 0 but was %g", v);
+        return -1;
+    }
+    if ((vr == VR_DAMPING_ALPHA || vr == VR_DAMPING_BETA) && v < 0) {
+        snprintf(msg, len, "Expected %s >= 0 but was %g", name, v);
+        return -1;
+    }
+    if (vr == VR_RATIO_N && v == 0) { snprintf(msg, len, "Expected ratio_n != 0 but was 0"); return -1; }
+    return 0;
+}
+
+int model_check_real(const Model *m, unsigned vr, double value, int parameters_settable, char *msg, size_t len) {
+    if (vr == VR_ANGLE || is_output(m, vr)) {
+        snprintf(msg, len, "value reference %u is an output; outputs cannot be set", vr);
+        return -1;
+    }
+    if (vr > VR_LAST_SCALAR_REAL) return unknown_real(m, vr, msg, len);
+    if (vr == VR_SPEED) {
+        if (isfinite(value)) return 0;
+        snprintf(msg, len, "speed must be finite, got %g", value);
+        return -1;
+    }
+    if (!parameters_settable) {
+        snprintf(msg, len, "%s is a fixed parameter: it can be set only before fmi2ExitInitializationMode",
+                 REAL_NAMES[vr]);
+        return -1;
+    }
+    return check_param_real(vr, value, msg, len);
+}
+
+void model_set_real(Model *m, unsigned vr, double value) {
+    if (vr == VR_SPEED) {
+        m->s.speed = value;
+        m->s.speed_der = 0.0;   /* a new value holds until a derivative is set */
+        return;
+    }
+    *param_real(&m->s.p, vr) = value;
+    if (vr == VR_DAMPING_ALPHA || vr == VR_DAMPING_BETA) m->c_ok = m->s0_ok = 0;
+}
+
+int model_get_integer(const Model *m, unsigned vr, int *value, char *msg, size_t len) {
+    const int *p = param_integer((RotorParams *)&m->s.p, vr);
+    if (!p) {
+        snprintf(msg, len, "unknown Integer value reference %u (Integer variables: %d-%d)", vr,
+                 VR_UNBALANCE_NODE, VR_RATIO_NODE);
+        return -1;
+    }
+    *value = *p;
+    return 0;
+}
+
+static int check_node(const RotorData *d, unsigned vr, int node, char *msg, size_t len) {
+    const char *name = INTEGER_NAMES[vr - VR_UNBALANCE_NODE];
+    if (node < 0 || node >= d->n_nodes) {
+        snprintf(msg, len, "Expected 0 <= %s < %d but was %d", name, d->n_nodes, node);
+        return -1;
+    }
+    if (d->node_dof[node] < 0) {
+        snprintf(msg, len, "%s = %d is a pinned node (its z is fixed); a force there does nothing", name, node);
+        return -1;
+    }
+    return 0;
+}
+
+int model_check_integer(const Model *m, unsigned vr, int value, int parameters_settable, char *msg, size_t len) {
+    int dummy;
+    if (model_get_integer(m, vr, &dummy, msg, len)) return -1;
+    if (!parameters_settable) {
+        snprintf(msg, len, "%s is a fixed parameter: it can be set only before fmi2ExitInitializationMode",
+                 INTEGER_NAMES[vr - VR_UNBALANCE_NODE]);
+        return -1;
+    }
+    return check_node(m->d, vr, value, msg, len);
+}
+
+void model_set_integer(Model *m, unsigned vr, int value) { *param_integer(&m->s.p, vr) = value; }
+
+int model_check_input_derivative(const Model *m, unsigned vr, int order, double value, char *msg, size_t len) {
+    (void)m;
+    if (vr != VR_SPEED) {
+        snprintf(msg, len, "value reference %u is not an input (the only input is speed, %d)", vr, VR_SPEED);
+        return -1;
+    }
+    if (order != 1) {
+        snprintf(msg, len, "Expected order = 1 but was %d (speed takes its first derivative only)", order);
+        return -1;
+    }
+    if (!isfinite(value)) {
+        snprintf(msg, len, "the derivative of speed must be finite, got %g", value);
+        return -1;
+    }
+    return 0;
+}
+
+void model_set_input_derivative(Model *m, unsigned vr, double value) {
+    (void)vr;
+    m->s.speed_der = value;
+}
+
+int model_check_params(const RotorData *d, const RotorParams *p, char *msg, size_t len) {
+    RotorParams q = *p;
+    for (unsigned vr = VR_INTERNAL_STEP; vr <= VR_LAST_SCALAR_REAL; vr++)
+        if (check_param_real(vr, *param_real(&q, vr), msg, len)) return -1;
+    for (unsigned vr = VR_UNBALANCE_NODE; vr <= VR_RATIO_NODE; vr++)
+        if (check_node(d, vr, *param_integer(&q, vr), msg, len)) return -1;
+    return 0;
+}

@@ -155,3 +155,17 @@ def test_ctrl_c_during_a_run_leaves_a_finalized_log(tmp_path, signum):
     assert rec.static("run/info")["status"] == ["interrupted"]
     assert rec.events()[-1][1:] == ("WARN", "run interrupted (Ctrl-C)")
     assert rec.static("rotor/shaft")
+
+
+def test_no_log_never_loads_rerun(tmp_path):
+    """Reference: runlogs.py docstring — rerun loads only when a command logs; a --no-log run (and
+    every eigen command) leaves it unimported (a fresh interpreter, checked in sys.modules)."""
+    code = ("import sys; from rotorsim.cli import main; "
+            f"main(['runup', {str(ROOT / CASE)!r}, '--from', '290', '--to', '300', '--rate', '100', "
+            "'--engine', 'python', '--no-log', '--json']); "
+            f"main(['critical', {str(ROOT / CASE)!r}, '--json']); "
+            "print('RERUN' if 'rerun' in sys.modules else 'NO RERUN')")
+    done = subprocess.run([sys.executable, "-c", code], cwd=tmp_path, capture_output=True, text=True, timeout=120,
+                          env={**os.environ, "PYTHONPATH": str(ROOT)})
+    assert done.returncode == 0, done.stderr
+    assert done.stdout.strip().endswith("NO RERUN")

@@ -40,8 +40,10 @@ def add_log_args(parser) -> None:
                         help="also write matplotlib figures (amplitude, orbit, Campbell) beside the log")
 
 
-def _target(args, command: str) -> tuple[Path, str, str]:
-    """(path, rotor slug, stamp) of the recording this run writes."""
+def _target(args, command: str) -> tuple[Path | None, str, str]:
+    """(path, rotor slug, stamp) of the recording this run writes (no path: nothing to write)."""
+    if args.no_log and not args.plot:
+        return None, "", ""      # and rerun is never imported
     rrlog = _rrlog()
     rotor_slug, stamp = rrlog.slug(Path(args.rotor).stem), rrlog.utc_stamp()
     if args.log:

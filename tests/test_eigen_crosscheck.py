@@ -78,8 +78,9 @@ def test_critical_speeds_are_synchronous_roots():
 
 @pytest.mark.parametrize("scheme", SCHEMES)
 def test_dense_and_sparse_ratio_paths_agree(scheme):
-    """Independent method (ARPACK Lanczos on a sparse LU of K vs dense LAPACK on a Cholesky factor):
-    Example 2 at 96 elements, the same 8 whirl speeds to 1e-9 relative at every ratio."""
+    """Independent eigensolver: ARPACK Lanczos (K^-1 applied by the stiffness-root Flexibility, K as
+    R^T R) vs dense LAPACK on L^T (M - nG) L, L L^T = K^-1 (the same Flexibility): Example 2 at 96
+    elements, the same 8 whirl speeds to 1e-9 relative at every ratio."""
     model = assemble(load_rotor(case_file("12")).refined(8), scheme)
     dense, sparse = RatioSolver(model, dense=True), RatioSolver(model, dense=False)
     assert not sparse.dense and model.n_dof == 192
@@ -105,8 +106,9 @@ def test_mode_shapes_solve_the_pencil(dense):
 
 
 def test_dense_and_sparse_speed_paths_agree():
-    """Independent method: the quadratic problem by ARPACK (sparse LU of K) and by dense LAPACK,
-    Example 2 at 48 elements, to 1e-8 relative."""
+    """Independent eigensolver: the quadratic problem by ARPACK on A^-1 B (K^-1 applied by the
+    stiffness-root Flexibility) and by dense LAPACK on its symmetric form C(Omega), Example 2 at 48
+    elements, to 1e-8 relative."""
     model = assemble(load_rotor(case_file("12")).refined(4))
     dense, sparse = SpeedSolver(model, dense=True), SpeedSolver(model, dense=False)
     for omega in (0.0, 500.0, 3000.0):

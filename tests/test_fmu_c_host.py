@@ -114,6 +114,9 @@ def fmpy_run(fmu, vrs) -> np.ndarray:
 
 @pytest.mark.skipif(not sys.platform.startswith("linux"), reason="the host uses dlopen and linux64/*.so")
 def test_a_c_host_gets_the_same_outputs_as_fmpy(unzipped, tmp_path):
+    """Independent host: a plain C program (dlopen, the FMI 2.0 calls, no Python) and fmpy drive the same
+    binary through 1,000 ramp steps and read identical outputs, bit for bit; exact: the angle output is
+    Omega0 t + (dOmega/dt) t^2 / 2 to 1e-13."""
     fmu, root = unzipped
     exe = tmp_path / "host"
     (tmp_path / "host.c").write_text(HOST)

@@ -43,6 +43,8 @@ def test_fmu_command_writes_a_valid_fmu_that_matches_the_reference(tmp_path, cap
     (["-o", "r.fmu", "--internal-step", "-1"], "must be > 0"),
 ])
 def test_fmu_command_bad_input(tmp_path, capsys, monkeypatch, argv, message):
+    """Reference: issue 4 item 1 (`rotorsim fmu`) and issue 2 item 2's error rule — a bad -o (suffix, folder,
+    missing folder) or option is one stderr line naming it, exit 2, nothing on stdout, nothing written."""
     monkeypatch.chdir(tmp_path)
     from pathlib import Path
     code = main(["fmu", str(Path(__file__).resolve().parents[1] / CASE), *argv])
@@ -52,7 +54,8 @@ def test_fmu_command_bad_input(tmp_path, capsys, monkeypatch, argv, message):
 
 
 def test_no_compiler_is_one_line_exit_2(tmp_path, capsys, monkeypatch):
-    """Issue 4: no C compiler gives a clear error, not a traceback."""
+    """Reference: issue 4 — no C compiler is one stderr line ("no C compiler found"), exit 2, not a
+    traceback."""
     import rotorsim.fmu.export as export
     monkeypatch.delenv("CC", raising=False)
     monkeypatch.setattr(export.shutil, "which", lambda name: None)

@@ -42,6 +42,8 @@ def fmu(model, tmp_path_factory):
 
 @pytest.mark.parametrize("scheme, observe", [("consistent", None), ("lumped1", "all")])
 def test_fmpy_validation_reports_no_problems(tmp_path, scheme, observe):
+    """Independent method: fmpy's validator (validate_fmu) finds no problem in the exported FMU, for the
+    consistent scheme with the default outputs and for lumped1 with every node observed."""
     model = assemble(load_rotor(CASE), scheme)
     nodes = range(model.rotor.n_nodes) if observe == "all" else None
     path = build_fmu(model, tmp_path / "rotor.fmu", EXCITATIONS, observe=nodes)
@@ -49,6 +51,9 @@ def test_fmpy_validation_reports_no_problems(tmp_path, scheme, observe):
 
 
 def test_variables_units_and_outputs(fmu, model):
+    """Reference: FMI 2.0 modelDescription.xml as fmpy reads it — canInterpolateInputs and
+    canGetAndSetFMUstate, speed an input in rad/s, angle an output in rad, x/y/amplitude outputs in m at
+    the disc (node 4) and backward-force (node 8) nodes, the exported start values, every variable described."""
     md = read_model_description(str(fmu))
     by_name = {var.name: var for var in md.modelVariables}
     assert md.coSimulation.canInterpolateInputs and md.coSimulation.canGetAndSetFMUstate
@@ -63,6 +68,8 @@ def test_variables_units_and_outputs(fmu, model):
 
 
 def test_value_references_agree_with_the_c_header():
+    """Independent source: every value reference in rotorsim/fmu/variables.py equals the C header's
+    #define VR_* (model.h), and VR_LAST_SCALAR_REAL is the largest real parameter's."""
     header = (export.C_DIR / "model.h").read_text()
     defined = {name: int(value) for name, value in re.findall(r"#define VR_(\w+) (\d+)", header)}
     for name, value in vars(v).items():
@@ -72,6 +79,8 @@ def test_value_references_agree_with_the_c_header():
 
 
 def test_start_values_equal_the_resource_defaults(fmu):
+    """Exact: modelDescription.xml's guid and every parameter's start value equal those unpacked from
+    resources/rotor.bin."""
     md = read_model_description(str(fmu))
     data = unpack(zipfile.ZipFile(fmu).read("resources/rotor.bin"))
     assert md.guid == data.guid
@@ -81,6 +90,9 @@ def test_start_values_equal_the_resource_defaults(fmu):
 
 
 def test_resource_round_trip_and_framing_checks(model):
+    """Exact: the resource's bytes read back equal the in-memory band matrices bit for bit (the support
+    damper band exactly 0: C = alpha M + beta K) with the same guid; a bad magic, a CRC-32 mismatch and a
+    truncated file are ResourceErrors naming the check."""
     from rotorsim.fmu.parameters import FMUParameters
 
     data = pack(model, FMUParameters.of(model, EXCITATIONS, 1e-4), [4])
@@ -98,7 +110,8 @@ def test_resource_round_trip_and_framing_checks(model):
 
 
 def test_sources_are_self_contained(fmu, tmp_path):
-    """sources/ compiles on its own with the export's flags, into a library that exports only fmi2*."""
+    """Reference: FMI 2.0 source FMU — sources/ (the files its buildConfiguration lists) compiles on its
+    own with the export's flags into a library whose exported symbols (nm -D) are all fmi2*."""
     with zipfile.ZipFile(fmu) as zf:
         names = [n for n in zf.namelist() if n.startswith("sources/")]
         zf.extractall(tmp_path, names)
@@ -115,6 +128,8 @@ def test_sources_are_self_contained(fmu, tmp_path):
 
 @pytest.mark.skipif(shutil.which("cmake") is None, reason="fmpy builds source FMUs with CMake")
 def test_fmpy_builds_the_source_fmu_and_it_runs_the_same(fmu, model, tmp_path):
+    """Independent build: fmpy.build (CMake) compiles sources/ into a new binary; the rebuilt FMU's run-up
+    equals the prebuilt one's to 1e-12 relative."""
     from fmpy.build import build_platform_binary
 
     unzipped = tmp_path / "unzipped"
@@ -136,7 +151,8 @@ def test_fmpy_builds_the_source_fmu_and_it_runs_the_same(fmu, model, tmp_path):
 
 
 def test_default_internal_step_follows_the_second_natural_frequency():
-    """0.03 / omega_2(n = 0); omega_2 of the uniform pinned shaft is exact: EI b^4 / (mu (1 + k^2 b^2))."""
+    """Exact solution: the default internal step is 0.03 / omega_2(n = 0), with the uniform pinned shaft's
+    omega_2^2 = EI b^4 / (mu (1 + k^2 b^2)), b = 2 pi / L (formulation.md), to 1e-5 at 32 elements."""
     steel, length, d = Material(2e11, 7810.0), 0.6, 0.015
     rotor = Rotor("shaft", (Section(length, 32, steel, diameter=d),), supports=(Support(0.0), Support(length)))
     area, inertia = np.pi * d**2 / 4, np.pi * d**4 / 64
@@ -146,6 +162,8 @@ def test_default_internal_step_follows_the_second_natural_frequency():
 
 
 def test_no_compiler_is_a_clear_error_and_leaves_the_target_alone(model, tmp_path, monkeypatch):
+    """Reference: issue 4 — no C compiler is an FMUBuildError "no C compiler found"; the existing target
+    keeps its bytes and nothing else is written."""
     target = tmp_path / "rotor.fmu"
     target.write_bytes(b"the old FMU")
     monkeypatch.delenv("CC", raising=False)
@@ -157,6 +175,8 @@ def test_no_compiler_is_a_clear_error_and_leaves_the_target_alone(model, tmp_pat
 
 
 def test_a_failing_write_leaves_no_half_written_fmu(model, tmp_path, monkeypatch):
+    """Atomic output (rotorsim/atomicfile.py): a write failing inside the archive (OSError "disk full") is an
+    FMUBuildError naming the file and the cause; the old FMU keeps its bytes, no temporary file is left."""
     target = tmp_path / "rotor.fmu"
     target.write_bytes(b"the old FMU")
     calls = []
@@ -176,6 +196,8 @@ def test_a_failing_write_leaves_no_half_written_fmu(model, tmp_path, monkeypatch
 
 
 def test_export_arguments_are_checked(model, tmp_path):
+    """Lesson 3 (messages with expected vs actual): observe outside [0, 13) and internal_step <= 0 are
+    FMUInputErrors naming the rule; exact: model identifiers are the file stem made a C identifier."""
     with pytest.raises(FMUInputError, match=r"observe: nodes must be in \[0, 13\)"):
         build_fmu(model, tmp_path / "a.fmu", EXCITATIONS, observe=[13])
     with pytest.raises(FMUInputError, match="internal_step must be > 0"):

@@ -546,6 +546,9 @@ def main(fmu_dir: str, seed: int, sequences: int) -> dict:
 
 
 def test_thousands_of_random_call_sequences_in_a_subprocess(tmp_path):
+    """Reference: FMI 2.0.4 section 4.2.4's states as tabulated in fmi2_frame.c (ALLOWED) and the documented
+    argument checks predict every status of 3,000 random sequences; outputs after every step and recovery
+    are a clean run's, bit for bit; the counts show errors, recoveries and failed instantiations exercised."""
     from rotorsim.assembly import assemble
     from rotorsim.excitation import Unbalance
     from rotorsim.fmu import build_fmu

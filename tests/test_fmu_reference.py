@@ -52,6 +52,9 @@ def assert_same_run(fmu, ref):
     (BackwardForce(at=0.2, amplitude=1.0), 294.25),
 ], ids=["unbalance-forward", "backward-force"])
 def test_runup_through_the_first_critical_agrees_with_numpy(model, excitation, critical):
+    """Independent implementation: the FMU against the numpy reference on a 250 -> 370 rad/s run-up (times,
+    speeds, angles; z to 1e-9 relative); the peak lies above the first critical speed (Table 2: 309.3
+    forward, 294.2 backward) by under 10 %: a run-up's peak lags it (Zhi et al. 2022)."""
     profile = SpeedProfile.ramp(250.0, 370.0, rate=100.0)
     ref = simulate(model, profile, [excitation], DT)
     fmu = simulate_fmu(model, profile, [excitation], DT)
@@ -62,11 +65,12 @@ def test_runup_through_the_first_critical_agrees_with_numpy(model, excitation, c
 
 
 def test_profile_with_breakpoints_and_a_ratio_force_agrees(model):
-    """Up, hold, down: the master sets the slope of each segment; the angle is exact on each.
+    """Independent implementation: up, hold, down with an unbalance and a ratio force (n = 2), the FMU
+    against the numpy reference (times, speeds, angles; z to 1e-9 relative).
 
-    The breakpoints are multiples of dt that k * dt hits exactly: the reference takes the
-    slope at t_k from the left, so a t_k one ulp past a breakpoint (3000 * 1e-4 = 0.3 but
-    7000 * 1e-4 = 0.7000000000000001) would give it the next segment's slope for that step.
+    The master gives each fmi2DoStep the slope of the segment holding it (fmi2SetRealInputDerivatives),
+    taken, as the reference takes dOmega/dt, at the step's midpoint: both change slope at the same
+    step at each breakpoint (0.25, 0.5, 0.75 s), however k * dt rounds there.
     """
     profile = SpeedProfile(np.array([0.0, 0.25, 0.5, 0.75]), np.array([0.0, 150.0, 150.0, 120.0]))
     excitations = [Unbalance(at=0.2, me=1e-4, phase=0.3), RatioForce(at=0.1, amplitude=0.5, ratio=2.0)]
@@ -87,6 +91,8 @@ def test_internal_substeps_land_on_the_communication_points(model):
 
 
 def test_snapshots_hold_every_node(model):
+    """Independent implementation: the FMU's whole-shaft snapshots at 0, 0.05 and 0.1 s are at rest at
+    t = 0 (exact) and equal the numpy reference's later two to 1e-9 of the largest."""
     profile = SpeedProfile.ramp(250.0, 260.0, rate=100.0)
     excitation = [Unbalance(at=0.2, me=1e-4)]
     ref = simulate(model, profile, excitation, DT, snapshots=3)
@@ -99,6 +105,9 @@ def test_snapshots_hold_every_node(model):
 
 
 def test_a_prebuilt_fmu_is_reused_and_checked(model, tmp_path):
+    """Independent implementation: a prebuilt FMU run with the call's unbalance (2e-4, not its default
+    1e-4) matches the numpy reference to 1e-9; an FMU lacking a node's outputs or holding another model
+    (a refined mesh) is an FMUInputError naming why; an undamped model of the same matrices is accepted."""
     excitation = [Unbalance(at=0.2, me=1e-4)]
     path = build_fmu(model, tmp_path / "ex2.fmu", excitation, observe=[4])
     profile = SpeedProfile.ramp(250.0, 260.0, rate=100.0)
@@ -116,6 +125,8 @@ def test_a_prebuilt_fmu_is_reused_and_checked(model, tmp_path):
 
 
 def test_arguments_are_checked_like_the_reference(model):
+    """Reference: the numpy engine's checks (transient.simulate) — dt <= 0 and a force on a pinned node
+    give its TransientErrors; two forces of one kind, which the FMU cannot carry, are an FMUInputError."""
     profile = SpeedProfile.ramp(250.0, 260.0, rate=100.0)
     with pytest.raises(TransientError, match="dt must be > 0"):
         simulate_fmu(model, profile, [], 0.0)
@@ -126,6 +137,8 @@ def test_arguments_are_checked_like_the_reference(model):
 
 
 def test_communication_points_hold_the_breakpoints():
+    """Exact (master.py): the communication points are the multiples of the interval (0.1 s) up to the
+    profile's end, merged with its breakpoint 0.25 s."""
     profile = SpeedProfile(np.array([0.0, 0.25, 1.0]), np.array([0.0, 10.0, 10.0]))
     t = communication_points(profile, 0.1)
     np.testing.assert_allclose(t, [0.0, 0.1, 0.2, 0.25, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9, 1.0], atol=1e-15)

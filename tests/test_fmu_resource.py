@@ -104,6 +104,8 @@ def _fmu_with(fmu: Path, content: bytes | None, target: Path) -> Path:
 
 
 def test_the_good_resource_instantiates(fmu):
+    """Control for the variants below: the unmodified resource file instantiates (fmi2Instantiate
+    returns a component)."""
     with RotorSlave(fmu) as slave:
         assert slave.fmu.component
 
@@ -114,6 +116,8 @@ NAMES = list(corrupted_resources(bytes(1024)))
 
 @pytest.mark.parametrize("name", NAMES)
 def test_a_bad_resource_fails_instantiation_with_a_message(fmu, tmp_path, name):
+    """Reference: resource.c's checks (module docstring) — each corrupt variant makes fmi2Instantiate fail
+    (FMUCallError, status fmi2Error) with a logged message naming resources/rotor.bin and the failed check."""
     good = zipfile.ZipFile(fmu).read("resources/rotor.bin")
     content, expected = corrupted_resources(good)[name]
     broken = _fmu_with(fmu, content, tmp_path / "broken.fmu")
@@ -125,7 +129,9 @@ def test_a_bad_resource_fails_instantiation_with_a_message(fmu, tmp_path, name):
 
 
 def test_a_guid_that_is_not_the_resource_s_is_named(fmu, tmp_path):
-    """A modelDescription.xml whose guid differs from the resource's (e.g. files of two exports mixed)."""
+    """Reference: FMI 2.0 fmi2Instantiate's fmuGUID must be the FMU's own — a modelDescription.xml whose
+    guid differs from the resource's (files of two exports mixed) fails with exactly one message,
+    "Expected fmuGUID = '<resource's>' but was '<given>'." (the Reference-FMUs wording)."""
     broken = tmp_path / "mixed.fmu"
     with zipfile.ZipFile(fmu) as src, zipfile.ZipFile(broken, "w") as dst:
         for item in src.infolist():

@@ -34,6 +34,8 @@ def verify_run(tmp_path_factory):
 
 
 def test_inspect_recomputes_the_verdict_exactly(verify_run, capsys):
+    """Reference: the run's own --json output — inspect recomputes every field of the check (observed
+    peaks, error, pass, prediction, damping, window, rate, dt) from the logged series and gets it exactly."""
     code, reported, log = verify_run
     assert code == 0 and reported["log"] == str(log)
     code, out, _ = _run(capsys, "inspect", str(log), "--json")
@@ -49,6 +51,8 @@ def test_inspect_recomputes_the_verdict_exactly(verify_run, capsys):
 
 
 def test_inspect_lists_the_series_and_their_samples(verify_run, capsys):
+    """Reference: the recording read back by rrlog.open_recording — the sample counts listed for run1's speed
+    and amplitude are its length (over 30,000); the expected series, runs, timelines and ids are named."""
     _, reported, log = verify_run
     code, out, _ = _run(capsys, "inspect", str(log), "--json")
     doc = json.loads(out)
@@ -62,6 +66,8 @@ def test_inspect_lists_the_series_and_their_samples(verify_run, capsys):
 
 
 def test_inspect_text_output(verify_run, capsys):
+    """The same recording as the JSON tests: the text form names the recording and the series and gives
+    the verdict ("all checks pass", "the same as the run reported")."""
     _, _, log = verify_run
     code, out, _ = _run(capsys, "inspect", str(log))
     assert code == 0
@@ -70,6 +76,8 @@ def test_inspect_text_output(verify_run, capsys):
 
 
 def test_inspect_runup_peaks(tmp_path, capsys):
+    """Reference: the runup's own --json output — the peak speeds inspect recomputes from a runup log
+    equal the reported ones at every observed node."""
     log = tmp_path / "runup.rrd"
     code, out, _ = _run(capsys, "runup", CASE, "--from", "300", "--to", "320", "--rate", "40", "--engine", "python",
                         "--json", "--log", str(log))
@@ -83,7 +91,8 @@ def test_inspect_runup_peaks(tmp_path, capsys):
 
 
 def test_inspect_a_tampered_log_disagrees(verify_run, tmp_path, capsys):
-    """Edit the reported run-up peak in a copy of the file: inspect says it differs, exit 1."""
+    """Negative control: edit the reported run-up peak in a copy of the file (+1 rad/s): inspect's
+    recomputation no longer agrees with it, exit 1."""
     _, _, log = verify_run
     rec = rrlog.open_recording(log)
     entry = RrdReader(log).recordings()[0]
@@ -100,6 +109,8 @@ def test_inspect_a_tampered_log_disagrees(verify_run, tmp_path, capsys):
 
 
 def test_inspect_errors(tmp_path, capsys):
+    """Reference: issue 2 item 2's error rule — a missing file and a file that is not a recording are one
+    stderr line each, exit 2, nothing on stdout."""
     code, out, err = _run(capsys, "inspect", str(tmp_path / "missing.rrd"))
     assert code == 2 and out == "" and "no such file" in err and err.count("\n") == 1
     bad = tmp_path / "bad.rrd"

@@ -131,7 +131,8 @@ def test_bad_rotor_file(case, command, capsys, tmp_path, monkeypatch):
 
 
 def test_good_file_is_accepted(capsys, tmp_path, monkeypatch):
-    """The base file of the cases above is valid (so each case fails only for its own edit)."""
+    """The base file of the cases above is valid (so each case fails only for its own edit): its first
+    forward critical speed is Table 2's (consistent, 4 elements, n = +1: 309.3 rad/s) within 0.15."""
     monkeypatch.chdir(tmp_path)
     Path("rotor.toml").write_text(GOOD)
     status, out, err = run(capsys, ["critical", "rotor.toml", "--json"])
@@ -150,7 +151,8 @@ def test_invalid_toml(capsys, tmp_path, monkeypatch):
 
 
 def test_not_utf8(capsys, tmp_path, monkeypatch):
-    """A binary file is reported as invalid TOML, not a UnicodeDecodeError traceback."""
+    """Issue 2 item 2: a binary file is one line, "invalid TOML", exit 2, not a UnicodeDecodeError
+    traceback."""
     monkeypatch.chdir(tmp_path)
     Path("rotor.toml").write_bytes(b"\xff\xfe\x00name")
     status, out, err = run(capsys, ["whirl", "rotor.toml"])
@@ -167,7 +169,8 @@ def test_missing_file(capsys, tmp_path, monkeypatch):
 
 @pytest.mark.parametrize("command", ["whirl", "critical", "campbell"])
 def test_too_many_modes(command, capsys, tmp_path, monkeypatch):
-    """--modes beyond the model's size (8 DOF for 4 elements) is one line naming the limit."""
+    """Issue 2 item 2: --modes beyond the model's size (8 DOF for 4 elements) is one line naming the
+    limit, and nothing is written."""
     monkeypatch.chdir(tmp_path)
     Path("rotor.toml").write_text(GOOD)
     assert_one_line_error(*run(capsys, [command, "rotor.toml", "--modes", "8"]),
@@ -191,14 +194,15 @@ def test_campbell_into_missing_folder_writes_nothing(capsys, tmp_path, monkeypat
     (["campbell", "rotor.toml", "--max-speed", "0"], "--max-speed must be > 0, got 0.0"),
 ])
 def test_bad_arguments(argv, message, capsys, tmp_path, monkeypatch):
-    """Usage errors are one line too, status 2, no usage dump."""
+    """Issue 2 item 2 for usage errors too: one line naming the argument, status 2, no usage dump."""
     monkeypatch.chdir(tmp_path)
     Path("rotor.toml").write_text(GOOD)
     assert_one_line_error(*run(capsys, argv), message)
 
 
 def test_installed_command_line(tmp_path):
-    """Through a real process (python -m rotorsim.cli): status 2, one stderr line, no traceback."""
+    """Issue 2 item 2 through a real process (python -m rotorsim.cli): status 2, nothing on stdout,
+    exactly the one stderr line of the in-process case."""
     text, message = CASES["value"]
     (tmp_path / "rotor.toml").write_text(text)
     done = subprocess.run([sys.executable, "-m", "rotorsim.cli", "whirl", "rotor.toml", "--json"],

@@ -74,7 +74,8 @@ def rotor_on(supports, factor: int = 1) -> Rotor:
 
 @pytest.mark.parametrize("name", sorted(LAYOUTS))
 def test_flexibility_inverts_k(name):
-    """Definition: K (K^-1 b) = b, K^-1 symmetric, and R^T R = K, for every support layout."""
+    """Definition: K (K^-1 b) = b, K^-1 symmetric, R^T R = K and the R^T (R b) product equals K b, for
+    every support layout."""
     model = assemble(rotor_on(LAYOUTS[name]))
     flex = Flexibility(stiffness_root(model))
     K = model.K.toarray()
@@ -91,7 +92,8 @@ def test_flexibility_inverts_k(name):
 @pytest.mark.parametrize("name", ["three pinned", "pinned + two springs"])
 def test_dense_and_sparse_agree_on_indeterminate_rotors(name, scheme):
     """Independent method (ARPACK on the flexibility vs dense LAPACK on its Cholesky factor): a
-    three-support rotor at 96 elements, 6 whirl speeds to 1e-9 relative at forward and backward ratios."""
+    three-support rotor at 96 elements, 6 whirl speeds to 1e-9 relative at forward and backward ratios;
+    the stacked dense speeds() equal solve()'s to 1e-12."""
     model = assemble(rotor_on(LAYOUTS[name], factor=8), scheme)
     dense, sparse = RatioSolver(model, dense=True), RatioSolver(model, dense=False)
     for n in (0.0, 0.7, 3.0, -1.0, -4.0):

@@ -55,14 +55,15 @@ def test_runner_prints_table(capsys):
 
 
 def test_table_path_from_environment(monkeypatch, tmp_path):
-    """ROTORSIM_SHARED points the runner at another copy of shared/."""
+    """Exact: with ROTORSIM_SHARED set, the runner reads <ROTORSIM_SHARED>/reference/<table name>; a
+    path given explicitly is used as given."""
     monkeypatch.setenv("ROTORSIM_SHARED", str(tmp_path))
     assert paper.table_path() == tmp_path / "reference" / paper.TABLE_NAME
     assert paper.table_path("x.json").name == "x.json"
 
 
 def test_runner_missing_table(capsys, tmp_path):
-    """A missing table is one line on stderr and exit status 2."""
+    """A missing reference table is one line on stderr, nothing on stdout, exit status 2."""
     assert paper.main(["--table", str(tmp_path / "none.json")]) == 2
     captured = capsys.readouterr()
     assert captured.out == "" and len(captured.err.splitlines()) == 1

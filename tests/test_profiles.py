@@ -15,6 +15,8 @@ def test_angle_is_the_exact_integral_of_a_table():
 
 
 def test_ramp_by_rate_or_duration():
+    """Exact: a 100 <-> 300 rad/s ramp at 50 rad/s^2 or over 4 s lasts 4 s, has dOmega/dt = +-50 and turns
+    through mean speed x duration = 800 rad either way."""
     up = SpeedProfile.ramp(100.0, 300.0, rate=50.0)
     down = SpeedProfile.ramp(300.0, 100.0, duration=4.0)
     assert up.duration == down.duration == 4.0
@@ -28,11 +30,14 @@ def test_ramp_by_rate_or_duration():
     (dict(), "either rate or duration"),
 ])
 def test_bad_ramps(kwargs, message):
+    """Lesson 3: a ramp with rate <= 0, duration <= 0 or neither is a ProfileError naming the rule."""
     with pytest.raises(ProfileError, match=message):
         SpeedProfile.ramp(100.0, 200.0, **kwargs)
 
 
 def test_bad_tables():
+    """Lesson 3: a table whose times do not start at 0 and increase, or with a negative speed, is a
+    ProfileError naming the rule."""
     with pytest.raises(ProfileError, match="start at 0 and increase"):
         SpeedProfile(np.array([0.0, 2.0, 1.0]), np.array([1.0, 2.0, 3.0]))
     with pytest.raises(ProfileError, match="speeds must be >= 0"):

@@ -16,6 +16,8 @@ def _block(marker: str) -> str:
 
 @pytest.mark.parametrize("marker", ["run-up script", "agreement test"])
 def test_readme_script_runs(marker, monkeypatch, capsys):
+    """Reference: the README itself — each marked script runs as written and its own assertions hold
+    (the run-up script prints its "largest orbit")."""
     monkeypatch.chdir(README.parent)
     exec(compile(_block(marker), f"README.md: {marker}", "exec"), {"__name__": "readme"})
     if marker == "run-up script":

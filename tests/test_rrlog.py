@@ -51,6 +51,8 @@ def rrd_verify(path) -> subprocess.CompletedProcess:
 
 
 def test_file_is_complete_with_ids(logged):
+    """Independent method: rerun's own `rerun rrd verify` accepts the file; the application and recording
+    ids, the status "completed" and the two timelines read back as written."""
     path, rec = logged
     check = rrd_verify(path)
     assert check.returncode == 0, check.stderr
@@ -81,13 +83,15 @@ def test_series_read_back_every_sample_exactly(logged, result, series, expected)
 
 
 def test_read_series_by_name_matches_open_recording(logged, result):
+    """Exact: rrlog.read_series gives the in-memory speed array back bit for bit."""
     path, _ = logged
     got = rrlog.read_series(path, "runs/run1/speed")
     np.testing.assert_array_equal(got.values, result.speed)
 
 
 def test_orbit_is_decimated_geometry(logged, result):
-    """The orbit keeps every stride-th sample (about 60 per whirl turn), at float32 precision."""
+    """Reference: the in-memory run — the orbit keeps every stride-th sample (about 60 per whirl turn) and
+    reads back at float32 precision (1e-6 relative), times to 1e-9 s."""
     _, rec = logged
     stride = orbit_stride(result)
     got = rec.series("runs/run1/node4/orbit/points")
@@ -98,6 +102,8 @@ def test_orbit_is_decimated_geometry(logged, result):
 
 
 def test_shape_snapshots_read_back(logged, result, rotor):
+    """Reference: the in-memory snapshots — every snapshot's node positions and x/y read back at float32
+    precision (1e-6 relative), with one disc point per snapshot."""
     _, rec = logged
     line = rec.series("runs/run1/shape/line")
     assert line.values.shape == (len(result.shapes_t), rotor.n_nodes, 3)
@@ -110,6 +116,8 @@ def test_shape_snapshots_read_back(logged, result, rotor):
 
 
 def test_runup_rebuilt_from_the_file_finds_the_same_peaks(logged, result):
+    """Exact: the run rebuilt from the file has the in-memory z and nodes bit for bit, hence the same peak
+    speed and amplitude at every node, and the logged peak_speeds are those."""
     _, rec = logged
     back = rec.runup("run1")
     np.testing.assert_array_equal(back.z, result.z)
@@ -121,6 +129,8 @@ def test_runup_rebuilt_from_the_file_finds_the_same_peaks(logged, result):
 
 
 def test_events_and_static_geometry(logged, result, rotor):
+    """Reference: the run and the rotor written — the first event is "runup started", one peak event per
+    node at the in-memory peak time (1e-9 s); shaft section lengths and disc count are the rotor's."""
     _, rec = logged
     events = rec.events()
     assert events[0] == (0.0, "INFO", "runup started")
@@ -132,12 +142,15 @@ def test_events_and_static_geometry(logged, result, rotor):
 
 
 def test_unknown_series_names_the_ones_there(logged):
+    """Lesson 3: an unknown series is a RecordingError naming it and listing the series the file holds."""
     _, rec = logged
     with pytest.raises(rrlog.RecordingError, match="no series 'runs/run1/nope'.*runs/run1/speed"):
         rec.series("runs/run1/nope")
 
 
 def test_log_closed_by_an_exception_is_finalized_and_says_so(tmp_path, rotor):
+    """Independent method: `rerun rrd verify` accepts a log closed by an exception; it reads back with
+    status "failed" and a last ERROR event naming the exception."""
     path = tmp_path / "failed.rrd"
     with pytest.raises(RuntimeError, match="boom"):
         with rrlog.RunLog(path, "runup", "ex2", "20260101T000000Z", {"rotor": rotor.name}):
@@ -149,6 +162,8 @@ def test_log_closed_by_an_exception_is_finalized_and_says_so(tmp_path, rotor):
 
 
 def test_default_path_is_rotor_command_stamp_and_never_overwrites(tmp_path):
+    """Exact: the default name is <rotor>-<command>-<UTC stamp>.rrd, a taken name gets -2 (never
+    overwritten), and the rotor's slug is its lowercase words joined by "-"."""
     first = rrlog.default_path(tmp_path, "ex2", "verify", "20260101T000000Z")
     assert first.name == "ex2-verify-20260101T000000Z.rrd"
     first.touch()
@@ -158,7 +173,8 @@ def test_default_path_is_rotor_command_stamp_and_never_overwrites(tmp_path):
 
 
 def test_helpers():
-    """Ticks are round and inside the range; the envelope keeps the largest sample."""
+    """Exact: ticks are round and inside the range (300, 310, 320; 0 to 1 by 0.2), the envelope keeps the
+    largest sample, and every 4th position of a 4x refined shaft is a node position."""
     np.testing.assert_allclose(nice_ticks(293.9, 324.8), [300, 310, 320])
     np.testing.assert_allclose(nice_ticks(0.0, 1.0), [0, 0.2, 0.4, 0.6, 0.8, 1.0])
     amp = np.sin(np.linspace(0, 3, 10_001)) ** 2

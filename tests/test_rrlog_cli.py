@@ -25,6 +25,9 @@ def rrd_verify(path) -> subprocess.CompletedProcess:
 
 
 def test_runup_writes_default_log_in_logs(tmp_path, monkeypatch, capsys):
+    """Reference: the run-log rule (module docstring) and `rerun rrd verify` — a runup writes one
+    logs/<rotor>-runup-<UTC stamp>.rrd named in its --json, with that recording id, status "completed"
+    and the last speed of the run (320 rad/s)."""
     monkeypatch.chdir(tmp_path)
     assert main(SHORT_RUNUP + ["--json"]) == 0
     doc = json.loads(capsys.readouterr().out)
@@ -41,6 +44,8 @@ def test_runup_writes_default_log_in_logs(tmp_path, monkeypatch, capsys):
 
 
 def test_two_runs_in_one_second_get_two_files_and_two_ids(tmp_path, monkeypatch, capsys):
+    """Exact: with the clock stopped, two runs get two files (the second with -2) and each recording id is
+    its file's stem: no log is overwritten."""
     from rotorsim.cli import runlogs
     monkeypatch.chdir(tmp_path)
     monkeypatch.setattr(runlogs, "_rrlog", lambda: _FrozenClock(rrlog))
@@ -66,6 +71,7 @@ class _FrozenClock:
 
 
 def test_no_log_writes_nothing(tmp_path, monkeypatch, capsys):
+    """--no-log: the --json says "log": null and no logs/ folder is made."""
     monkeypatch.chdir(tmp_path)
     assert main(SHORT_RUNUP + ["--no-log", "--json"]) == 0
     assert json.loads(capsys.readouterr().out)["log"] is None
@@ -73,11 +79,14 @@ def test_no_log_writes_nothing(tmp_path, monkeypatch, capsys):
 
 
 def test_log_and_no_log_exclude_each_other(tmp_path, capsys):
+    """--log with --no-log is a usage error (argparse's "not allowed with"), exit 2."""
     assert main(SHORT_RUNUP + ["--no-log", "--log", str(tmp_path / "a.rrd")]) == 2
     assert "not allowed with" in capsys.readouterr().err
 
 
 def test_log_must_be_rrd_in_an_existing_folder(tmp_path, capsys):
+    """--log must name a .rrd file in an existing folder, else exit 2 with a message saying which ("choose
+    a .rrd file", "does not exist")."""
     assert main(SHORT_RUNUP + ["--log", str(tmp_path / "a.csv")]) == 2
     assert "choose a .rrd file" in capsys.readouterr().err
     assert main(SHORT_RUNUP + ["--log", str(tmp_path / "nope" / "a.rrd")]) == 2
@@ -85,6 +94,8 @@ def test_log_must_be_rrd_in_an_existing_folder(tmp_path, capsys):
 
 
 def test_plot_writes_three_figures_beside_the_log(tmp_path, capsys):
+    """--plot writes the amplitude, Campbell and orbit figures beside the log, each a PNG (file
+    signature), all listed in the --json."""
     log = tmp_path / "run.rrd"
     assert main(SHORT_RUNUP + ["--log", str(log), "--plot", "--json"]) == 0
     doc = json.loads(capsys.readouterr().out)

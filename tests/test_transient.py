@@ -46,8 +46,8 @@ def _runup_tip(model, dt):
 
 
 def test_newmark_converges_at_order_two(model):
-    """Convergence order: Newmark average acceleration is second order; the run-up error against a
-    run with a 16 times smaller step falls with a fitted log-log slope within 0.1 of 2."""
+    """Convergence order: Newmark average acceleration is second order; the run-up error at dt = 4e-5,
+    2e-5, 1e-5 against a run at dt = 2.5e-6 falls with a fitted log-log slope within 0.1 of 2."""
     t_ref, z_ref = _runup_tip(model, 2.5e-6)
     steps, errors = [], []
     for dt in (4e-5, 2e-5, 1e-5):
@@ -62,8 +62,9 @@ def test_newmark_converges_at_order_two(model):
 def test_energy_balance_with_acceleration_term(model):
     """Independent derivation: from the symmetric-spin-angle Lagrangian (transient.py docstring),
     E = 1/2 v^H M v + 1/2 z^H K z obeys dE/dt = Re(v^H f) - v^H C v + 1/2 dOmega Im(z^H G v).
-    Newmark's trapezoidal rule satisfies its discrete form to roundoff; a wrong coefficient of the
-    dOmega/dt term (here its absence) breaks the balance."""
+    Over 2,000 Newmark steps the energy change equals the trapezoidal integral of the dOmega/dt term's
+    power to 1e-3 of that work, which is over 1 % of E: dropping the term would miss by the
+    whole work."""
     undamped = assemble(load_rotor(CASE))
     h, rate = 1e-5, 2.0e4
     stepper = _Stepper(undamped, h)
@@ -91,9 +92,10 @@ def test_energy_balance_with_acceleration_term(model):
 
 
 def test_acceleration_term_vanishes_at_constant_speed(model, monkeypatch):
-    """The -(j/2) dOmega/dt G term is fed the slope of the speed segment holding each step: exactly
-    0 on a constant-speed segment (the term vanishes, the equation is the formulation's) and the
-    ramp rate inside a ramp, steps rounding onto the breakpoints included."""
+    """Exact: the -(j/2) dOmega/dt G term is fed the slope of the segment holding each step, taken at the
+    step's midpoint (transient.py): exactly 0 on constant-speed segments (the term vanishes, the equation
+    is the formulation's) and the ramp rate (1000 rad/s^2) inside the ramp, steps ending on a breakpoint
+    included."""
     seen = []
     original = _Stepper.step
 
@@ -127,6 +129,7 @@ def test_ratio_force_drives_its_crossing(model):
 
 
 def test_bad_step_and_pinned_excitation(model):
+    """Lesson 3: dt <= 0 and a force on a pinned node are TransientErrors naming the argument."""
     with pytest.raises(TransientError, match="dt must be > 0"):
         simulate(model, SpeedProfile.constant(100.0, 1.0), [Unbalance(0.2, 1e-4)], dt=-1.0)
     with pytest.raises(TransientError, match="pinned"):

@@ -19,7 +19,8 @@ def _run(capsys, *argv):
 @pytest.mark.parametrize("scheme", ["consistent", "lumped1", "lumped2"])
 def test_verify_example2_modes_1_2(capsys, scheme):
     """Independent method: run-ups in time (numpy reference) against the fixed-ratio eigen
-    prediction, forward and backward, modes 1-2 of Example 2; every error below 0.2 %."""
+    prediction, forward and backward, modes 1-2 of Example 2: the run-up peak lies above and the
+    run-down peak below the prediction, and their mean is within 0.2 % of it."""
     code, out, err = _run(capsys, "verify", DAMPED, "--scheme", scheme, "--modes", "2", "--json",
                           "--engine", "python")
     doc = json.loads(out)
@@ -34,8 +35,9 @@ def test_verify_example2_modes_1_2(capsys, scheme):
 
 
 def test_verify_ratios_plus_minus_two(capsys):
-    """The ratio force F0 e^{j phi/n} excites the whirl speeds of ratio n (formulation.md): mode 1 at
-    n = +2 and -2 agrees with the eigen prediction to 0.2 %."""
+    """Independent method: run-ups driven by the ratio force F0 e^{j phi/n}, which excites the whirl
+    speeds of ratio n (formulation.md), against the fixed-ratio eigen prediction: mode 1 at n = +2 and
+    -2 within 0.2 %."""
     code, out, _ = _run(capsys, "verify", DAMPED, "--modes", "1", "--ratios", "2", "-2", "--json",
                         "--engine", "python")
     doc = json.loads(out)
@@ -45,8 +47,9 @@ def test_verify_ratios_plus_minus_two(capsys):
 
 
 def test_verify_fails_with_exit_1_when_out_of_tolerance(capsys):
-    """A coarse lumped2 prediction checked against the refined consistent model misses mode 2
-    forward by more than a tight tolerance: exit status 1 and a failing check."""
+    """Negative control: the coarse lumped2 prediction of mode 1 forward (n = +1), checked against run-ups
+    of the consistent model refined 4x (--reference refined), misses a 0.01 % tolerance: exit status 1
+    and a failing check."""
     code, out, _ = _run(capsys, "verify", DAMPED, "--scheme", "lumped2", "--modes", "1", "--ratios", "1",
                         "--reference", "refined", "--tolerance", "0.01", "--json", "--engine", "python")
     doc = json.loads(out)
@@ -54,6 +57,8 @@ def test_verify_fails_with_exit_1_when_out_of_tolerance(capsys):
 
 
 def test_verify_undamped_rotor_asks_for_damping(capsys):
+    """verification/agreement.py's rule: an undamped rotor is refused before any run (a resonance peak
+    needs some damping) with one stderr line asking for a [damping] table, exit 2, nothing on stdout."""
     code, out, err = _run(capsys, "verify", UNDAMPED, "--engine", "python")
     assert code == 2 and out == ""
     assert err.count("\n") == 1 and "no damping" in err and "[damping]" in err
@@ -76,6 +81,8 @@ def test_verify_undamped_rotor_asks_for_damping(capsys):
     (["--from", "250", "--to", "350", "--rate", "20", "--out", "/nonexistent/r.csv"], "does not exist"),
 ])
 def test_runup_bad_input(capsys, argv, message):
+    """Issue 2 item 2's error rule for runup's arguments: one stderr line "rotorsim: error: ..." naming
+    the problem, exit 2, nothing on stdout, no traceback."""
     code, out, err = _run(capsys, "runup", DAMPED, *argv)
     assert code == 2 and out == ""
     assert err.startswith("rotorsim: error:") and err.count("\n") == 1 and message in err, err
@@ -84,7 +91,8 @@ def test_runup_bad_input(capsys, argv, message):
 
 def test_runup_json_and_response_file(capsys, tmp_path):
     """The CSV holds t, speed, angle and x/y per observed node; the JSON peak is the file's
-    peak (an independent read of the written data)."""
+    peak (an independent read of the written data), above Table 2's first forward critical speed
+    309.3 rad/s: a run-up's peak lags it."""
     import numpy as np
     out_file = tmp_path / "r.csv"
     code, out, _ = _run(capsys, "runup", DAMPED, "--from", "280", "--to", "340", "--rate", "40",
@@ -137,6 +145,7 @@ def test_runup_from_a_speed_table(capsys, tmp_path):
 
 
 def test_runup_out_that_is_a_folder(capsys, tmp_path):
+    """Issue 2 item 2's error rule: --out naming an existing folder is one line ("is a folder"), exit 2."""
     folder = tmp_path / "out.csv"
     folder.mkdir()
     code, out, err = _run(capsys, "runup", DAMPED, "--from", "250", "--to", "350", "--rate", "20",

@@ -108,6 +108,9 @@ def _not_blank(png: bytes) -> tuple[float, int]:
 
 
 def test_viewer_shows_the_dashboard_without_errors(viewer, recording, tmp_path):
+    """Independent method: the real Rerun 0.41 viewer opens the recording with the blueprint's views
+    (EXPECTED_VIEWS), none reporting an error and no ERROR in its log; the dashboard and each painted
+    view's screenshot are not blank (pixel spread and colour count)."""
     opened = _retry(lambda: viewer.open(str(recording)), 60)
     assert len(opened.store_ids) == 1 and opened.store_ids[0].endswith(":" + recording_id(recording))
     state = _loaded(viewer, opened.store_ids[0])

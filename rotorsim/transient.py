@@ -53,6 +53,8 @@ from .excitation import Excitation
 from .profiles import SpeedProfile
 
 BANDWIDTH = 3
+#: How many times a run calls its progress callback.
+PROGRESS_REPORTS = 200
 
 
 class TransientError(ValueError):
@@ -190,7 +192,7 @@ def simulate(model: Model, profile: SpeedProfile, excitations: list[Excitation],
     cols = np.array([i for i, d in enumerate(obs_dof) if d is not None], dtype=int)
     rows = np.array([d for d in obs_dof if d is not None], dtype=int)
     zrec = np.zeros((steps + 1, len(nodes)), dtype=complex)   # pinned nodes stay 0
-    snap_at = set(np.linspace(0, steps, snapshots).round().astype(int).tolist()) if snapshots else set()
+    snap_at = snapshot_steps(steps, snapshots)
     snaps = []
     stepper = _Stepper(model, dt)
     n = model.n_dof
@@ -201,7 +203,7 @@ def simulate(model: Model, profile: SpeedProfile, excitations: list[Excitation],
     a = stepper.initial_accel(f, speed[0], accel[0], z, v)
     if 0 in snap_at:
         snaps.append((t[0], model.expand(z)[0]))
-    every = max(1, steps // 200)
+    every = progress_stride(steps)
     for k in range(1, steps + 1):
         f = np.zeros(n, dtype=complex)
         f[dofs] = forces[:, k]
@@ -215,6 +217,16 @@ def simulate(model: Model, profile: SpeedProfile, excitations: list[Excitation],
     shapes = np.array([s[1] for s in snaps]).reshape(len(snaps), model.rotor.n_nodes)
     return RunupResult(model.rotor.name, model.scheme, t, speed, angle, nodes,
                        model.node_positions[nodes], zrec, shapes_t, shapes, float(dt))
+
+
+def snapshot_steps(steps: int, snapshots: int) -> set[int]:
+    """The step indices (0 .. steps) of ``snapshots`` evenly spaced whole-shaft snapshots."""
+    return set(np.linspace(0, steps, snapshots).round().astype(int).tolist()) if snapshots else set()
+
+
+def progress_stride(steps: int) -> int:
+    """Report progress every this many steps: about :data:`PROGRESS_REPORTS` times a run."""
+    return max(1, steps // PROGRESS_REPORTS)
 
 
 def default_nodes(model: Model, excitations) -> list[int]:

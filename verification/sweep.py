@@ -24,6 +24,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from rotorsim.timestep import OMEGA_H   # omega h at the top of the window: Newmark's error (omega h)^2 / 12
+
 #: Target shift of each single run-up's peak (fraction of the critical speed).
 TARGET_SHIFT = 0.0125
 #: Half-width of the sweep window as a multiple of the target shift, and its floor.
@@ -31,8 +33,6 @@ WINDOW_PER_SHIFT = 4.0
 MIN_WINDOW = 0.05
 #: Fraction of the gap to the nearest other critical speed of the same ratio the window may use.
 GAP_FRACTION = 0.45
-#: Step: omega h at the top of the window (Newmark's frequency error is (omega h)^2 / 12).
-OMEGA_H = 0.03
 
 
 @dataclass(frozen=True)

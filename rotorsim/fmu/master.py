@@ -35,10 +35,9 @@ import numpy as np
 
 from ..assembly import Model
 from ..profiles import SpeedProfile
-from ..transient import RunupResult, TransientError
+from ..transient import RunupResult, TransientError, default_nodes, progress_stride, snapshot_steps
 from . import variables as v
 from .errors import FMUInputError
-from ..transient import default_nodes
 from .export import build_fmu, compile_binary
 from .parameters import FMUParameters
 from .resource import model_bands, node_dof_map, unpack
@@ -126,9 +125,9 @@ def _run(slave: RotorSlave, model: Model, profile: SpeedProfile, params: FMUPara
     angle = np.zeros(steps + 1)
     read = slave.reader([v.ANGLE] + output_vrs_of(slave.description, nodes))
     shape_read = slave.reader(output_vrs_of(slave.description, range(model.rotor.n_nodes))) if snapshots else None
-    snap_at = set(np.linspace(0, steps, snapshots).round().astype(int).tolist()) if snapshots else set()
+    snap_at = snapshot_steps(steps, snapshots)
     shapes_t, shapes = [], []
-    every = max(1, steps // 200)
+    every = progress_stride(steps)
     slave.set_parameters(params.real_values(), params.integer_values())
     slave.initialize(0.0, float(t[-1]), float(speed[0]), float(slope[0]))
     with slave.checked():

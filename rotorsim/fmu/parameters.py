@@ -33,11 +33,12 @@ import numpy as np
 from ..assembly import Model
 from ..eigen import whirl_speeds
 from ..excitation import BackwardForce, RatioForce, Unbalance
+from ..timestep import OMEGA_H
 from . import variables as v
 from .errors import FMUInputError
 
-#: internal_step = STEP_FACTOR / omega_ref (see the module docstring).
-STEP_FACTOR = 0.03
+#: internal_step = STEP_FACTOR / omega_ref (see the module docstring): the project's one omega h rule.
+STEP_FACTOR = OMEGA_H
 
 
 def default_internal_step(model: Model) -> float:

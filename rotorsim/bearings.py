@@ -32,8 +32,12 @@ array([[2., 3.]])
 """
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import numpy as np
-from scipy.interpolate import PchipInterpolator
+
+if TYPE_CHECKING:
+    from scipy.interpolate import PchipInterpolator
 
 #: The eight real coefficients, in the order of every coefficient array here.
 COEFFICIENTS = ("kxx", "kyy", "kxy", "kyx", "cxx", "cyy", "cxy", "cyx")
@@ -68,6 +72,7 @@ def real_form(forward, backward) -> np.ndarray:
 
 def pchip(speed: np.ndarray, values: np.ndarray) -> PchipInterpolator | None:
     """The PCHIP curve of the rows of ``values`` over ``speed``; None for a one-point (constant) table."""
+    from scipy.interpolate import PchipInterpolator  # here: scipy.interpolate costs ~0.8 s to import
     return PchipInterpolator(speed, values, axis=1) if len(speed) >= 2 else None
 
 
@@ -101,4 +106,5 @@ def piecewise_cubic(speed: np.ndarray, values: np.ndarray) -> np.ndarray:
     >>> c.round(6).tolist()
     [[[0.0, 0.0, 0.2, 1.0]]]
     """
+    from scipy.interpolate import PchipInterpolator
     return np.moveaxis(PchipInterpolator(speed, values, axis=1).c, 0, -1).transpose(1, 0, 2)

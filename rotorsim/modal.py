@@ -53,7 +53,6 @@ import numpy as np
 import scipy.linalg as la
 import scipy.sparse as sp
 import scipy.sparse.linalg as sla
-from scipy.optimize import brentq
 
 from .assembly import Model, bearing_terms, directional_matrices, warn_outside_tables
 from .errors import InputError
@@ -259,5 +258,6 @@ def instability_onset(model: Model, low: float, high: float, modes: int = 4, poi
     values = [least(w) for w in grid]
     for i in range(points - 1):
         if values[i] > 0 >= values[i + 1]:
+            from scipy.optimize import brentq  # here: scipy.optimize is slow to import
             return float(brentq(least, grid[i], grid[i + 1], xtol=1e-12 * grid[i + 1], rtol=1e-14))
     return None

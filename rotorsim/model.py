@@ -21,12 +21,15 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field, replace
+from typing import TYPE_CHECKING
 
 import numpy as np
-from scipy.interpolate import PchipInterpolator
 
 from .bearings import COEFFICIENTS, DIRECT, held, pchip
 from .errors import InputError
+
+if TYPE_CHECKING:
+    from scipy.interpolate import PchipInterpolator
 
 #: Tolerance (m) within which a disc or support position counts as on a node.
 NODE_TOLERANCE = 1e-9

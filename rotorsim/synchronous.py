@@ -45,7 +45,6 @@ import numpy as np
 import scipy.linalg as la
 import scipy.sparse as sp
 import scipy.sparse.linalg as sla
-from scipy.optimize import brentq
 
 from .assembly import Model, directional_matrices, warn_outside_tables
 from .campbell import critical_speeds
@@ -148,6 +147,7 @@ class _Pencil:
             return float(self.roots(speed)[0][k] - speed)
 
         hi = 1.01 * max(top, self.roots(top)[0][k]) + 1.0
+        from scipy.optimize import brentq  # here: scipy.optimize is slow to import
         return float(brentq(gap, 0.0, hi, xtol=1e-300, rtol=FIXED_POINT_RTOL))
 
 

@@ -94,6 +94,18 @@ def test_critical_imports_neither_fmpy_nor_rerun_nor_matplotlib():
     assert done.stdout.splitlines()[-1] == "[]"
 
 
+def test_import_rotorsim_loads_only_the_scipy_it_solves_with():
+    """``import rotorsim`` loads scipy.sparse and scipy.linalg but none of scipy's interpolate, optimize,
+    signal, integrate: those take ~0.8 s to import, most of a large sweep's whole-process budget
+    (issue 14); the modules that need them import them where they are used."""
+    code = ("import sys, rotorsim\n"
+            "print(sorted({'.'.join(m.split('.')[:2]) for m in sys.modules if m.startswith('scipy.')}"
+            " & {'scipy.interpolate', 'scipy.optimize', 'scipy.signal', 'scipy.integrate', 'scipy.sparse'}))")
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120, cwd=ROOT)
+    assert done.returncode == 0, done.stderr
+    assert done.stdout.splitlines()[-1] == "['scipy.sparse']"
+
+
 def test_readme_test_command_is_the_ci_one_and_prints_skip_reasons():
     """The README's test command and .ci/run's are the same line, with -rs (skip reasons)."""
     readme = [ln.strip() for ln in (ROOT / "README.md").read_text().splitlines() if "-m pytest" in ln]

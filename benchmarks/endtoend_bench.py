@@ -12,11 +12,7 @@ STEPS steps from rest:
   the force table and C built before it; ``timeint_bench.ross_run``);
 - the ratio ROSS / rotorsim per step (issue 14: >= 20 for the FMU).
 
-Then damped modes at MODAL_SPEEDS speeds: ``rotorsim.modal.modal(model, speeds, 4)`` (when the
-module exists: it comes with the bearings issue) against ROSS's ``run_modal`` at each speed on a
-fresh rotor (issue 14: >= 100x), the same Example 2 rotor (its supports are isotropic springs and
-pins, which both tools model alike; a rotor on fluid-film bearings needs its coefficient tables in
-ROSS's form, not written here).
+The damped modes against ROSS's ``run_modal`` are ``benchmarks/modal_bench.py``'s (a bearing rotor).
 
     python benchmarks/endtoend_bench.py
 """
@@ -25,14 +21,13 @@ from __future__ import annotations
 import statistics
 import sys
 import time
-import warnings
 from pathlib import Path
 
 import numpy as np
 from threadpoolctl import threadpool_limits
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from campbell_bench import import_ross, machine, ross_rotor  # noqa: E402
+from campbell_bench import import_ross, machine  # noqa: E402
 from timeint_bench import AT, DAMPED, ME, ross_run  # noqa: E402
 
 from rotorsim.assembly import assemble  # noqa: E402
@@ -44,7 +39,7 @@ from rotorsim.simulation import RunRequest  # noqa: E402
 from rotorsim.transient import NumpyEngine  # noqa: E402
 
 H, STEPS, SPEED0, SLOPE = 1e-5, 5_000, 250.0, 100.0
-REPEATS, ROSS_REPEATS, MODAL_SPEEDS = 5, 3, 50
+REPEATS, ROSS_REPEATS = 5, 3
 
 
 def profiles() -> dict[str, SpeedProfile]:
@@ -75,27 +70,6 @@ def ross_us(rs, rotor, damping, profile: SpeedProfile) -> float:
     return statistics.median(wholes) / STEPS * 1e6
 
 
-def modal_row(rs, rotor, model) -> str:
-    try:
-        from rotorsim.modal import modal
-    except ImportError:
-        return "modal: rotorsim.modal not on this branch yet (the bearings issue); not measured"
-    speeds = np.linspace(0.0, 1_000.0, MODAL_SPEEDS)
-    t_rotorsim = median_seconds(lambda: modal(model, speeds, 4), REPEATS)
-    if isinstance(rs, str):
-        return f"modal at {MODAL_SPEEDS} speeds: rotorsim {1e3 * t_rotorsim:.1f} ms; ROSS not importable"
-
-    def ross_modal():
-        with warnings.catch_warnings():
-            warnings.simplefilter("ignore")
-            built = ross_rotor(rs, rotor)
-            for s in speeds:
-                built.run_modal(s, num_modes=16)
-    t_ross = median_seconds(ross_modal, ROSS_REPEATS)
-    return (f"modal at {MODAL_SPEEDS} speeds: rotorsim {1e3 * t_rotorsim:.1f} ms, ROSS run_modal "
-            f"{1e3 * t_ross:.0f} ms: {t_ross / t_rotorsim:.0f}x (issue 14: >= 100)")
-
-
 def main() -> None:
     rotor = load_rotor(DAMPED)
     model = assemble(rotor)
@@ -112,7 +86,6 @@ def main() -> None:
             ratios = (f"{t_ross:>13.1f} {t_ross / t_fmu:>9.1f} {t_ross / t_numpy:>11.1f}" if t_ross
                       else f"{'-':>13} {'-':>9} {'-':>11}")
             print(f"{name:<16} {t_fmu:>12.2f} {t_numpy:>14.2f} {ratios}")
-        print(modal_row(rs, rotor, model))
 
 
 if __name__ == "__main__":

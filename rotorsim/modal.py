@@ -31,7 +31,9 @@ system; real LAPACK is about 3x faster than complex).  Both paths
 work on the inverse form A^-1 B x = x / s (B = diag(I, M2)), whose dominant
 eigenvalues are the lowest modes: small models with dense LAPACK
 (scipy.linalg.eig of the whole matrix), large ones with ARPACK
-(shift-invert about s = 0: A^-1 needs only K2^-1, a sparse LU).
+(shift-invert about s = 0: A^-1 needs only K2^-1, a sparse LU).  The dense path computes
+eigenvalues only and the shapes of the reported (z, conj z) modes afterwards, by inverse
+iteration on s^2 M + s D + K (the whole eigenvector matrix would cost ~60 % more).
 
 Examples
 --------
@@ -147,24 +149,44 @@ class _FirstOrder:
         zero = np.zeros_like(m)
         return _real_form(k_f, k_b), _real_form(d_f, d_b), np.block([[m, zero], [zero, m]])
 
-    def dense_roots(self, speed: float) -> tuple[np.ndarray, np.ndarray]:
-        """All roots, from the dense inverse form A^-1 B = [[-K^-1 D, -K^-1 M], [I, 0]] (eigenvalues 1/s).
+    def dense_roots(self, speed: float) -> tuple[np.ndarray, tuple[np.ndarray, np.ndarray, np.ndarray]]:
+        """All roots, from the dense inverse form A^-1 B = [[-K^-1 D, -K^-1 M], [I, 0]] (eigenvalues 1/s),
+        and the (K, D, M) they came from (for :meth:`dense_shapes`).
 
         The lowest modes are its dominant eigenvalues, so they keep full
         accuracy even where M is nearly singular (a very light shaft).
-        Shapes as W = [Z_a; Z_b] (doubled) or Z (z form).
+        Eigenvalues only: LAPACK's eigenvectors of the whole matrix would
+        cost ~60 % more than the values, and only the reported modes of the
+        (z, conj z) system need a shape.
         """
         k, d, m = self._dense_matrices(speed)
         n = k.shape[0]
         kinv_d, kinv_m = np.split(la.solve(k, np.hstack([d, m]), check_finite=False), 2, axis=1)
         a = np.block([[-kinv_d, -kinv_m], [np.eye(n), np.zeros((n, n))]])
-        mu, vec = la.eig(a, check_finite=False)
-        shapes = vec[:n]
-        if self.doubled:   # q = [U; V]: z = U + jV forward part, backward part U - jV
-            u, v = shapes[:n // 2], shapes[n // 2:]
-            shapes = np.vstack([u + 1j * v, u - 1j * v])
+        mu = la.eigvals(a, check_finite=False)
         with np.errstate(divide="ignore"):
-            return 1 / mu, shapes
+            return 1 / mu, (k, d, m)
+
+    def dense_shapes(self, matrices: tuple[np.ndarray, np.ndarray, np.ndarray], s: np.ndarray) -> np.ndarray:
+        """Shapes of the roots ``s`` as W = [Z_a; Z_b] (doubled) or Z (z form), one column per root:
+        the null vector of s^2 M + s D + K by two steps of inverse iteration (s is a root to
+        rounding, so the first step already lands on it; the second removes the start's trace)."""
+        k, d, m = matrices
+        root = np.asarray(s, dtype=complex)[:, None, None]
+        pencil = root * root * m + root * d + k            # one stacked LAPACK call per step
+        x = np.ones((len(root), k.shape[0], 1), dtype=complex)
+        for _ in range(2):
+            try:
+                x = np.linalg.solve(pencil, x)
+            except np.linalg.LinAlgError:   # an exact zero pivot at an exact root: step off it by rounding
+                pencil = pencil + 4 * np.finfo(float).eps * np.abs(pencil).max() * np.eye(k.shape[0])
+                x = np.linalg.solve(pencil, x)
+            x /= np.linalg.norm(x, axis=1, keepdims=True)
+        shapes = x[:, :, 0].T
+        if self.doubled:   # q = [U; V]: z = U + jV forward part, backward part U - jV
+            u, v = shapes[:len(shapes) // 2], shapes[len(shapes) // 2:]
+            shapes = np.vstack([u + 1j * v, u - 1j * v])
+        return shapes
 
     def sparse_roots(self, speed: float, count: int) -> tuple[np.ndarray, np.ndarray]:
         k, d = self.matrices(speed)
@@ -180,19 +202,21 @@ class _FirstOrder:
         return 1 / mu, vec[:n]
 
 
-def _modes(solver: _FirstOrder, s: np.ndarray, shapes: np.ndarray, count: int) -> tuple[DampedMode, ...]:
+def _modes(solver: _FirstOrder, s: np.ndarray, shapes, count: int) -> tuple[DampedMode, ...]:
+    """The ``count`` reported modes of the roots ``s``; ``shapes(indices)`` gives the shapes of those roots
+    (needed for the direction of (z, conj z) modes only)."""
     finite = np.isfinite(s)
     whirl = finite & (np.abs(s.imag) > 1e3 * np.finfo(float).eps * np.abs(s))
-    n = solver.model.n_dof
-    if solver.doubled:
-        pick = np.flatnonzero(whirl & (s.imag > 0))
-        fractions = forward_fraction(solver.model, shapes[:n, pick], shapes[n:, pick])
-    else:
-        pick = np.flatnonzero(whirl)
-        fractions = (s[pick].imag > 0).astype(float)
+    pick = np.flatnonzero(whirl & (s.imag > 0)) if solver.doubled else np.flatnonzero(whirl)
     lowest = np.argsort(np.abs(s[pick]))[:count]           # the lowest natural frequencies |s| ...
-    order = lowest[np.argsort(np.abs(s[pick][lowest].imag), kind="stable")]   # ... by damped frequency
-    return tuple(_mode(s[pick][i], fractions[i]) for i in order)
+    order = pick[lowest[np.argsort(np.abs(s[pick][lowest].imag), kind="stable")]]   # ... by damped frequency
+    if solver.doubled:
+        n = solver.model.n_dof
+        w = shapes(order)
+        fractions = forward_fraction(solver.model, w[:n], w[n:])
+    else:
+        fractions = (s[order].imag > 0).astype(float)
+    return tuple(_mode(s[i], fractions[j]) for j, i in enumerate(order))
 
 
 def modal(model: Model, speeds, modes: int = 4, dense: bool | None = None) -> tuple[ModalResult, ...]:
@@ -226,14 +250,15 @@ def _sweep(model: Model, speeds: np.ndarray, modes: int, dense: bool | None) -> 
 
 def _at_speed(solver: _FirstOrder, speed: float, modes: int, dense: bool) -> ModalResult:
     if dense:
-        s, shapes = solver.dense_roots(speed)
+        s, matrices = solver.dense_roots(speed)
         s = _snapped(s)
-        return ModalResult(speed, _modes(solver, s, shapes, modes), bool(np.all(s[np.isfinite(s)].real <= 0)))
+        found = _modes(solver, s, lambda pick: solver.dense_shapes(matrices, s[pick]), modes)
+        return ModalResult(speed, found, bool(np.all(s[np.isfinite(s)].real <= 0)))
     count = 2 * modes + 4
     while True:
         s, shapes = solver.sparse_roots(speed, count)
         s = _snapped(s)
-        found = _modes(solver, s, shapes, modes)
+        found = _modes(solver, s, lambda pick, w=shapes: w[:, pick], modes)
         if len(found) >= modes or count >= 2 * len(solver.m.diagonal()) - 2:
             # ARPACK sees only the roots nearest 0: stability is that of those.
             return ModalResult(speed, found, bool(np.all(s.real <= 0)))

@@ -193,9 +193,19 @@ def ross_rotor(rs, rotor):
                              shear_effects=False, rotary_inertia=True, gyroscopic=True)
              for e, s in enumerate(sections)]
     discs = [rs.DiskElement(n=rotor.node_at(d.at), m=d.mass, Id=d.Id, Ip=d.Ip) for d in rotor.discs]
-    bearings = [rs.BearingElement(n=rotor.node_at(s.at), kxx=PIN_STIFFNESS if s.type == "pinned" else s.k,
-                                  cxx=0.0) for s in rotor.supports]
-    return rs.Rotor(shaft, discs, bearings)
+    return rs.Rotor(shaft, discs, [ross_bearing(rs, rotor, s) for s in rotor.supports])
+
+
+def ross_bearing(rs, rotor, support):
+    """A support as a ROSS bearing: pinned as PIN_STIFFNESS, a spring, or a constant bearing's coefficients."""
+    at = rotor.node_at(support.at)
+    b = support.bearing
+    if b is None:
+        return rs.BearingElement(n=at, kxx=PIN_STIFFNESS if support.type == "pinned" else support.k, cxx=0.0)
+    if b.speed:
+        raise ValueError("the benchmarks give ROSS constant bearings only")
+    return rs.BearingElement(n=at, kxx=b.kxx, kyy=b.kyy, kxy=b.kxy, kyx=b.kyx, cxx=b.cxx, cyy=b.cyy, cxy=b.cxy,
+                             cyx=b.cyx)
 
 
 def ross_campbell(rs, rotor, speeds, frequencies: int, repeats: int):

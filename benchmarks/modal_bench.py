@@ -12,8 +12,9 @@ setting on a shared 2-core machine):
 - rotorsim ``modal(model, SPEEDS, 4)``, dense (the default at this size) and sparse shift-invert;
 - ROSS (``ross-rotordynamics>=3.1``, Python >= 3.13; see the README's Performance section) when
   importable: ``run_modal(speed, num_modes=16)`` at each of the 50 speeds on a fresh rotor
-  (ROSS caches ``run_modal`` per rotor object) built outside the timing; its damped frequencies
-  and log decrements at the top speed are compared with rotorsim's to show it is the same rotor.
+  (ROSS caches ``run_modal`` per rotor object; ``campbell_bench.ross_rotor``) built outside the
+  timing; its damped frequencies and log decrements at the top speed are compared with
+  rotorsim's to show it is the same rotor.
 
 Issue 14 asks the bearing rotor's ``modal`` at 50 speeds to be >= 100x ROSS's ``run_modal``.
 
@@ -32,7 +33,7 @@ import numpy as np
 from threadpoolctl import threadpool_limits
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from campbell_bench import import_ross, machine  # noqa: E402
+from campbell_bench import import_ross, machine, ross_rotor  # noqa: E402
 
 import rotorsim  # noqa: E402
 from rotorsim.model import BearingTable, Rotor, Support  # noqa: E402
@@ -54,25 +55,6 @@ def median_s(run, repeats: int) -> float:
         run()
         times.append(time.perf_counter() - start)
     return statistics.median(times)
-
-
-def ross_rotor(rs, rotor: Rotor):
-    """The same rotor in ROSS: Euler-Bernoulli elements with rotary inertia and gyroscopics, the bearings."""
-    sec0 = rotor.sections[0]
-    steel = rs.Material(name="bench_steel", rho=sec0.material.rho, E=sec0.material.E, Poisson=0.3)
-    x = rotor.node_positions
-    sections = [s for s in rotor.sections for _ in range(s.elements)]
-    shaft = [rs.ShaftElement(L=x[e + 1] - x[e], idl=s.inner_diameter, odl=s.diameter, material=steel, n=e,
-                             shear_effects=False, rotary_inertia=True, gyroscopic=True)
-             for e, s in enumerate(sections)]
-    discs = [rs.DiskElement(n=rotor.node_at(d.at), m=d.mass, Id=d.Id, Ip=d.Ip) for d in rotor.discs]
-    bearings = []
-    for s in rotor.supports:
-        b = s.bearing
-        assert b is not None and not b.speed, "the benchmark's bearings are constant"
-        bearings.append(rs.BearingElement(n=rotor.node_at(s.at), kxx=b.kxx, kyy=b.kyy, kxy=b.kxy, kyx=b.kyx,
-                                          cxx=b.cxx, cyy=b.cyy, cxy=b.cxy, cyx=b.cyx))
-    return rs.Rotor(shaft, discs, bearings)
 
 
 def ross_modal(rs, rotor: Rotor):

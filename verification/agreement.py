@@ -39,7 +39,8 @@ from rotorsim.timestep import check_step
 from rotorsim.transient import NumpyEngine
 
 from . import bearing_checks
-from .sweep import SweepPlan, damping_shift, modal_damping, plan
+from .amplification import Amplification, amplification
+from .sweep import SweepPlan, damping_shift, modal_damping, plan, scaled
 
 DEFAULT_TOLERANCE_PCT = 0.5
 #: A peak within this fraction of the window's span from either end fails the check.
@@ -81,6 +82,8 @@ class Check:
     #: the observed one (the larger 1X part at the peaks).
     whirl: str | None = None
     observed_direction: str | None = None
+    #: The AF measured from the two runs against 1/(2 zeta) of the damped mode (:mod:`verification.amplification`).
+    af: Amplification | None = None
 
     @property
     def direction(self) -> str:
@@ -123,7 +126,8 @@ class Check:
                 "expected_peak": self.expected, "node_at": self.at,
                 "window": [self.plan.low, self.plan.high], "rate": self.plan.rate, "dt": self.plan.dt,
                 "sweep_shift_pct": 100 * self.plan.sweep_shift,
-                **({} if self.observed_direction is None else {"observed_direction": self.observed_direction})}
+                **({} if self.observed_direction is None else {"observed_direction": self.observed_direction}),
+                **({} if self.af is None else self.af.to_dict())}
 
 
 @dataclass(frozen=True, eq=False)
@@ -193,7 +197,7 @@ def verify(rotor: Rotor, scheme: str = "consistent", modes: int = 2, ratios=(1.0
            reference: str = "same", tolerance_pct: float = DEFAULT_TOLERANCE_PCT, engine: Engine | None = None,
            engine_name: str = "python", node: float | None = None, progress=None, on_run=None,
            sample_every: int = SPARSE_SAMPLES, snapshots: int = 0,
-           dt: float | None = None, allow_coarse_step: bool = False) -> Report:
+           dt: float | None = None, allow_coarse_step: bool = False, rate_scale: float = 1.0) -> Report:
     """Verify the critical speeds of ``modes`` modes at each ratio by run-ups.
 
     ``engine`` simulates the runs (a :class:`rotorsim.simulation.Engine`; default the numpy
@@ -202,7 +206,8 @@ def verify(rotor: Rotor, scheme: str = "consistent", modes: int = 2, ratios=(1.0
     ``direction`` "up" or "down").  ``sample_every`` and ``snapshots`` go to each run's request:
     the peak needs only every 10th sample (refined), a recording of the runs may want all.
     ``dt`` replaces each run's own step; it passes :func:`rotorsim.timestep.check_step`
-    (``allow_coarse_step``).
+    (``allow_coarse_step``).  ``rate_scale`` multiplies each planned sweep rate: a slower sweep
+    (``rate_scale`` < 1) costs time but reads the amplification factor closer to 1/(2 zeta).
     """
     engine = engine or NumpyEngine()
     start = time.perf_counter()
@@ -210,10 +215,12 @@ def verify(rotor: Rotor, scheme: str = "consistent", modes: int = 2, ratios=(1.0
     _check_damped(prediction)
     if not tolerance_pct > 0:
         raise VerificationError(f"tolerance must be > 0 %, got {tolerance_pct}")
+    if not 0 < rate_scale < float("inf"):
+        raise VerificationError(f"rate_scale must be > 0 and finite, got {rate_scale}")
     simulation = _simulation_model(rotor, scheme, reference, prediction)
     sampling = {"sample_every": sample_every, "snapshots": snapshots}
     checker = _bearing_checks if prediction.bearings else _ratio_checks
-    step = (dt, allow_coarse_step)
+    step = (dt, allow_coarse_step, rate_scale)
     checks = checker(prediction, simulation, modes, ratios, tolerance_pct, engine, node, progress, on_run, sampling,
                      step)
     diagram = None if prediction.bearings else campbell(prediction, modes)
@@ -222,9 +229,11 @@ def verify(rotor: Rotor, scheme: str = "consistent", modes: int = 2, ratios=(1.0
 
 
 def _stepped(simulation: Model, sweep: SweepPlan, n: float, step: tuple) -> SweepPlan:
-    """``sweep`` with the caller's step ``step = (dt, allow_coarse_step)`` if one is given (checked by
-    :func:`rotorsim.timestep.check_step` at the sweep's top speed), else its own."""
-    dt, allow_coarse_step = step
+    """``sweep`` with its rate times the caller's ``rate_scale`` and the caller's step (``step = (dt,
+    allow_coarse_step, rate_scale)``) if one is given (checked by :func:`rotorsim.timestep.check_step`
+    at the sweep's top speed), else its own."""
+    dt, allow_coarse_step, rate_scale = step
+    sweep = scaled(sweep, rate_scale)
     if dt is None:
         return sweep
     check_step(simulation, dt, sweep.high, n, allow_coarse_step)
@@ -265,8 +274,10 @@ def _bearing_checks(prediction: Model, simulation: Model, modes: int, ratios, to
         runs = _sweeps(CheckId(k + 1, n), sweep, go, progress, on_run)
         (up, w_up, d_up), (down, w_down, d_down) = runs["up"], runs["down"]
         observed = d_up if d_up == d_down else "mixed"
+        af = amplification(prediction, (up, down), simulation.rotor.node_at(at), crit.speed, n, crit.direction,
+                           2 * modes + 2)
         checks.append(Check(k + 1, n, crit.speed, zeta, bearing_checks.expected_peak(crit, zeta), w_up, w_down,
-                            tolerance_pct, at, sweep, (up, down), crit.direction, observed))
+                            tolerance_pct, at, sweep, (up, down), crit.direction, observed, af))
     return checks
 
 
@@ -294,6 +305,8 @@ def _ratio_checks(prediction: Model, simulation: Model, modes: int, ratios, tole
 
             runs = _sweeps(CheckId(k + 1, float(n)), sweep, go, progress, on_run)
             (up, w_up), (down, w_down) = runs["up"], runs["down"]
+            af = amplification(prediction, (up, down), simulation.rotor.node_at(at), float(spins[k]), float(n),
+                               "forward" if n > 0 else "backward", 2 * modes + 2)
             checks.append(Check(k + 1, float(n), float(spins[k]), zeta, float(spins[k] * damping_shift(zeta, n)),
-                                w_up, w_down, tolerance_pct, at, sweep, (up, down)))
+                                w_up, w_down, tolerance_pct, at, sweep, (up, down), af=af))
     return checks

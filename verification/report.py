@@ -6,11 +6,20 @@ from rotorsim.units import SI, from_si
 from .agreement import Report
 
 HEADER = (f"{'mode':>4} {'n':>5} {'direction':>9} {'predicted':>10} {'zeta %':>7} {'expected':>10} "
-          f"{'run-up':>10} {'run-down':>10} {'observed':>10} {'error %':>8}  verdict")
+          f"{'run-up':>10} {'run-down':>10} {'observed':>10} {'error %':>8} {'AF meas/pred':>13}  verdict")
+
+
+def _af(check) -> str:
+    """'measured/predicted' amplification factor ('-' where one is unknown)."""
+    af = check.af
+    if af is None:
+        return "-"
+    return "/".join("-" if v is None else f"{v:.1f}" for v in (af.measured, af.predicted))
 
 
 def format_report(report: Report, unit: str = SI) -> str:
-    """The report as a table (speeds in ``unit``); 'expected' is the prediction moved by the damping shift."""
+    """The report as a table (speeds in ``unit``); 'expected' is the prediction moved by the damping shift;
+    'AF meas/pred' the amplification factor of the runs (mean) and 1/(2 zeta) of the damped mode."""
     lines = [f"{report.rotor} ({report.scheme}; reference: {report.reference}; engine: {report.engine}); "
              f"tolerance {report.tolerance_pct:g} %; speeds in {unit}", HEADER]
     for c in report.checks:
@@ -18,7 +27,7 @@ def format_report(report: Report, unit: str = SI) -> str:
             [c.predicted, c.expected, c.observed_up, c.observed_down, c.observed], unit)
         lines.append(f"{c.mode:>4} {c.ratio:>+5g} {c.direction:>9} {predicted:>10.2f} "
                      f"{100 * c.damping_ratio:>7.3f} {expected:>10.2f} {up:>10.2f} "
-                     f"{down:>10.2f} {observed:>10.2f} {c.error_pct:>+8.3f}  "
+                     f"{down:>10.2f} {observed:>10.2f} {c.error_pct:>+8.3f} {_af(c):>13}  "
                      f"{'pass' if c.passed else 'FAIL'}")
     verdict = "all checks pass" if report.passed else "some checks FAIL"
     lines.append(f"{verdict} ({len(report.checks)} checks, {report.wall_time:.1f} s)")

@@ -20,7 +20,7 @@ k* - omega^2 (m* - n g*) + j omega c* with k* = omega^2 (m* - n g*).
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -33,6 +33,8 @@ WINDOW_PER_SHIFT = 4.0
 MIN_WINDOW = 0.05
 #: Fraction of the gap to the nearest other critical speed of the same ratio the window may use.
 GAP_FRACTION = 0.45
+#: Zhi et al.'s exponent of eta: the shift grows as the sweep rate to this power.
+SHIFT_EXPONENT = 0.576
 
 
 @dataclass(frozen=True)
@@ -62,7 +64,7 @@ def sweep_shift(zeta: float, whirl: float, whirl_rate: float) -> float:
     q = 1 / (2 * zeta)
     f = whirl / (2 * math.pi)
     eta = q * q * (whirl_rate / (2 * math.pi)) / f**2
-    return 0.518 * eta**0.576 / q
+    return 0.518 * eta**SHIFT_EXPONENT / q
 
 
 def plan(spin: float, ratio: float, zeta: float, neighbours: list[float]) -> SweepPlan:
@@ -74,8 +76,14 @@ def plan(spin: float, ratio: float, zeta: float, neighbours: list[float]) -> Swe
     shift = min(TARGET_SHIFT, half / WINDOW_PER_SHIFT)
     q = 1 / (2 * zeta)
     whirl = spin / abs(ratio)
-    eta = (shift * q / 0.518) ** (1 / 0.576)
+    eta = (shift * q / 0.518) ** (1 / SHIFT_EXPONENT)
     whirl_rate = 2 * math.pi * eta * (whirl / (2 * math.pi)) ** 2 / q**2
     rate = whirl_rate * abs(ratio)
     return SweepPlan(spin * (1 - half), spin * (1 + half), rate, OMEGA_H / (whirl * (1 + half)),
                      sweep_shift(zeta, whirl, whirl_rate))
+
+
+def scaled(sweep: SweepPlan, factor: float) -> SweepPlan:
+    """``sweep`` at ``factor`` times its rate (same window and step); its expected shift scales as
+    rate^SHIFT_EXPONENT."""
+    return replace(sweep, rate=sweep.rate * factor, sweep_shift=sweep.sweep_shift * factor**SHIFT_EXPONENT)

@@ -65,6 +65,9 @@ def register(sub) -> None:
     p.add_argument("--dt", type=finite_float, help="time step of every run (s; default: omega h = 0.03 at the "
                    "top of each run's window)")
     _add_coarse_arg(p)
+    p.add_argument("--rate-scale", type=finite_float, default=1.0, metavar="F",
+                   help="multiply each planned sweep rate by F (< 1: slower runs whose measured AF comes "
+                   "closer to 1/(2 zeta); default 1)")
     p.add_argument("--engine", choices=ENGINES, help=f"simulator (default: {ENGINES[0]}; with --damping python, "
                    "the only engine that starts from a modal state)")
     add_log_args(p)
@@ -229,7 +232,7 @@ def run_verify(args) -> int:
                                 progress=lambda label, done, total: bar.update(done, total, label),
                                 on_run=logs.on_run, snapshots=logs.snapshots,
                                 sample_every=1 if logs.records else SPARSE_SAMPLES,
-                                dt=args.dt, allow_coarse_step=args.allow_coarse_step)
+                                dt=args.dt, allow_coarse_step=args.allow_coarse_step, rate_scale=args.rate_scale)
         except VerificationError as err:
             raise UsageError(f"{args.rotor}: {err}") from None
         except StepError as err:

@@ -13,15 +13,17 @@ delta = 2 pi sigma / omega_d):
    pencil), the :class:`rotorsim.simulation.RunRequest`'s ``initial``; every
    node observed, every step sampled, :data:`CYCLES` damped periods with
    omega_d h = :data:`rotorsim.timestep.OMEGA_H`.
-3. Measurement, from the samples alone: x = Re z and y = Im z at every node
-   are each a damped sinusoid, so they obey one real recursion
-   r[n+1] = p1 r[n] + p2 r[n-1]; least squares over all of them gives
-   (p1, p2), the root mu of mu^2 = p1 mu + p2 with Im mu > 0 gives the
-   observed s = ln(mu) / H, its frequency |Im s| and log decrement
+3. Measurement, from the samples alone (:mod:`verification.decay`): the
+   modal coordinate q(t) = z0^H z(t) / z0^H z0 over all nodes; Re q and
+   Im q are damped sinusoids, so they obey one real recursion
+   r[n+1] = p1 r[n] + p2 r[n-1]; least squares over both gives (p1, p2),
+   the root mu of mu^2 = p1 mu + p2 with Im mu > 0 gives the observed
+   s = ln(mu) / H, its frequency |Im s| and log decrement
    -2 pi Re s / |Im s|.  (Newmark's average acceleration maps the continuous
    root s to mu = (1 + h s / 2) / (1 - h s / 2); at omega h = 0.03 that moves
    the frequency by about (omega h)^2 / 12 = 7.5e-5, well inside the
-   tolerance.)
+   tolerance.)  The check keeps q (its ``trace``) for the run log, where
+   ``rotorsim inspect`` fits it again.
 
 A check passes when the observed frequency is within ``frequency_tolerance_pct``
 (default 0.2 %) of the prediction, |observed - predicted log decrement| is
@@ -32,7 +34,7 @@ observed to grow, a stable one to decay.
 from __future__ import annotations
 
 import time
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 import scipy.linalg as la
@@ -47,6 +49,8 @@ from rotorsim.simulation import Engine, RunRequest, RunupResult
 from rotorsim.synchronous import doubled
 from rotorsim.timestep import OMEGA_H
 from rotorsim.transient import NumpyEngine
+
+from .decay import DecayTrace, frequency_and_log_dec, modal_coordinate
 
 DEFAULT_FREQUENCY_TOLERANCE_PCT = 0.2
 LOG_DEC_ABSOLUTE = 0.005
@@ -71,6 +75,8 @@ class DampingCheck:
     frequency_tolerance_pct: float
     dt: float
     duration: float
+    #: The modal coordinate of the free run and its fitted root (None: rebuilt without it).
+    trace: DecayTrace | None = field(default=None, repr=False)
 
     @property
     def frequency_error_pct(self) -> float:
@@ -150,29 +156,24 @@ def mode_state(model: Model, speed: float, mode: DampedMode) -> tuple[np.ndarray
     return z0 * scale, v0 * scale
 
 
-def observed_root(result: RunupResult) -> complex:
-    """s = ln(mu) / H of the damped sinusoids in the samples (module docstring, step 3)."""
-    series = np.concatenate([result.z.real, result.z.imag], axis=1)
-    series = series[:, np.abs(series).max(axis=0) > 0]
-    if series.shape[1] == 0:
-        raise VerificationError("the free run did not move at any observed node: no mode to measure")
-    lhs = np.concatenate([np.stack([series[1:-1, i], series[:-2, i]], axis=1) for i in range(series.shape[1])])
-    rhs = np.concatenate([series[2:, i] for i in range(series.shape[1])])
-    (p1, p2), *_ = np.linalg.lstsq(lhs, rhs, rcond=None)
-    mu = np.roots([1.0, -p1, -p2]).astype(complex)
-    mu = mu[np.argmax(mu.imag)]
-    if not mu.imag > 0:
-        raise VerificationError(f"the free run does not oscillate (recursion roots {np.roots([1.0, -p1, -p2])})")
-    return complex(np.log(mu) / (result.t[1] - result.t[0]))
+def decay_trace(model: Model, result: RunupResult, z0: np.ndarray) -> DecayTrace:
+    """The modal coordinate of a free run (every node observed) that started from ``z0`` (free DOF),
+    with its fitted root (module docstring, step 3)."""
+    nodes, _ = model.expand(z0)
+    return DecayTrace.of(result.t, modal_coordinate(result.z, nodes[result.nodes]),
+                         float(result.t[1] - result.t[0]))
 
 
-def free_run(engine: Engine, model: Model, speed: float, mode: DampedMode) -> tuple[RunupResult, float, float]:
-    """The free run of ``mode`` at ``speed``: the result, its step and its duration."""
+def free_run(engine: Engine, model: Model, speed: float, mode: DampedMode) -> tuple[RunupResult, DecayTrace,
+                                                                                   float, float]:
+    """The free run of ``mode`` at ``speed``: the result, its decay trace, its step and its duration."""
     dt = OMEGA_H / mode.frequency
     duration = CYCLES * 2 * np.pi / mode.frequency
+    initial = mode_state(model, speed, mode)
     request = RunRequest.of(model, SpeedProfile.constant(speed, duration), [], dt,
-                            observe=range(model.rotor.n_nodes), initial=mode_state(model, speed, mode))
-    return engine.run(request), dt, duration
+                            observe=range(model.rotor.n_nodes), initial=initial)
+    result = engine.run(request)
+    return result, decay_trace(model, result, initial[0]), dt, duration
 
 
 def verify_damping(rotor: Rotor, speed: float, modes: int = 2, scheme: str = "consistent",
@@ -192,10 +193,10 @@ def verify_damping(rotor: Rotor, speed: float, modes: int = 2, scheme: str = "co
         raise VerificationError(f"only {len(predicted)} whirling modes at {speed:g} rad/s, {modes} asked for")
     checks = []
     for k, mode in enumerate(predicted, 1):
-        result, dt, duration = free_run(engine, model, speed, mode)
-        s = observed_root(result)
-        check = DampingCheck(k, float(speed), mode.direction, mode.frequency, float(abs(s.imag)), mode.log_dec,
-                             float(-2 * np.pi * s.real / abs(s.imag)), frequency_tolerance_pct, dt, duration)
+        result, trace, dt, duration = free_run(engine, model, speed, mode)
+        frequency, log_dec = frequency_and_log_dec(trace.s)
+        check = DampingCheck(k, float(speed), mode.direction, mode.frequency, frequency, mode.log_dec, log_dec,
+                             frequency_tolerance_pct, dt, duration, trace)
         if on_run is not None:
             on_run(check, result)
         checks.append(check)

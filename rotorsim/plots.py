@@ -165,6 +165,22 @@ def error_histogram_figure(errors: dict[str, np.ndarray], tolerance_pct: float) 
     return fig
 
 
+def decay_figure(panels) -> Figure:
+    """A free decay per panel (title, t, amplitude, envelope, text): |q| of the modal coordinate and its
+    fitted envelope against time (s), log scale; ``text`` (predicted vs observed) in the corner."""
+    fig, axes = _grid(len(panels))
+    for ax, (title, t, amplitude, envelope, text) in zip(axes, panels, strict=False):
+        ax.semilogy(t, amplitude, color=FORWARD_COLOUR, lw=0.8, label=r"$|q(t)|$")
+        ax.semilogy(t, envelope, color=BACKWARD_COLOUR, ls="--", lw=1.2, label="fitted envelope")
+        ax.text(0.02, 0.03, text, transform=ax.transAxes, fontsize=7, family="monospace")
+        ax.set_xlabel("time (s)")
+        ax.set_ylabel("modal amplitude (q(0) = 1)")
+        ax.set_title(title, fontsize=10)
+        ax.grid(True, alpha=0.3, which="both")
+        ax.legend(fontsize=8, loc="upper right")
+    return fig
+
+
 def save_figure(fig: Figure, path: str | Path) -> Path:
     """Write ``fig`` to ``path`` atomically (a complete file or none)."""
     path = Path(path)

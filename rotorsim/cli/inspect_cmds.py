@@ -4,7 +4,9 @@ The peak speeds are found again in the logged series (every sample of spin
 speed and z = x + jy) and, for ``verify``, each check is rebuilt from its
 logged prediction and plan and judged by the verifier's own rule.  The
 run-up diagnostics (1X peaks, half-power points, AF) are recomputed from the
-logged runs (:mod:`.inspect_diagnostics`).  Exit
+logged runs (:mod:`.inspect_diagnostics`); the damping checks of ``verify
+--damping`` are refitted from their logged modal coordinate
+(:mod:`.inspect_damping`).  Exit
 status 0 when the recomputation equals what the run reported, 1 when it
 does not, 2 when the file cannot be read.
 """
@@ -97,7 +99,10 @@ def run_inspect(args) -> int:
     except KeyError:
         raise UsageError(f"{path}: not a rotorsim run log (no run/info)") from None
     agrees, report = True, None
-    if doc.get("command") == "verify" and "checks" in recording.entities():
+    if doc.get("command") == "verify" and "damping" in recording.entities():
+        from .inspect_damping import recompute_damping
+        doc["damping"], agrees = recompute_damping(recording)
+    elif doc.get("command") == "verify" and "checks" in recording.entities():
         doc["recomputed"], doc["reported"], agrees, report = _verification(recording)
     elif doc.get("command") == "runup" and doc["runs"]:
         doc["peaks"], agrees = _runup_peaks(recording)
@@ -125,11 +130,15 @@ def _print(doc: dict, report, unit: str) -> None:
               f"{speed_text(p['peak_speed'], unit, 2)} (reported {speed_text(p['reported_peak_speed'], unit, 2)})")
     from .inspect_diagnostics import print_rows
     print_rows(doc["diagnostics"])
+    if "damping" in doc:
+        from .inspect_damping import print_damping
+        print("  damping checks, refitted from the logged modal coordinate:")
+        print_damping(doc["damping"])
     if report is not None:
         from verification import format_report
         print("  recomputed from the logged series:")
         print("\n".join("    " + line for line in format_report(report, unit).splitlines()))
-    if "peaks" in doc or report is not None or doc["diagnostics"]:
+    if "peaks" in doc or report is not None or doc["diagnostics"] or doc.get("damping"):
         print("  the same as the run reported" if doc["agrees"] else "  DIFFERENT from what the run reported")
     else:
         print("  nothing to recompute (no completed run in the recording)")

@@ -3,7 +3,7 @@
 The default file is ``logs/<rotor>-<command>-<UTC timestamp>.rrd`` (``<rotor>``
 is the rotor file's name, slugified), in the working directory.  With
 ``--plot`` the matplotlib figures go beside it: ``<stem>-amplitude.png``,
-``<stem>-orbit.png`` and ``<stem>-campbell.png``.  A session is a context
+``<stem>-orbit.png`` and ``<stem>-campbell.png`` (``verify --damping``: ``<stem>-decay.png``).  A session is a context
 manager.  The recording is opened when the first simulation starts (bad input
 found before that writes nothing); leaving the session, also through an error
 or Ctrl-C, finalizes it.
@@ -151,6 +151,25 @@ class Session:
                 orbits.append((f"{title}, run-up", up, node))
             if report.campbell is not None:
                 self._figures(panels, orbits, report.campbell)
+
+    def record_damping(self, report, text: str) -> None:
+        """A damping report (``verify --damping``): each check's decay trace and values, the report
+        text (and, with --plot, the decay figure ``<stem>-decay.png``)."""
+        self.open()
+        if self.log is not None:
+            rrlog = _rrlog()
+            rrlog.log_damping(self.log, report)
+            self.log.document("report", "damping report", f"```\n{text}\n```")
+        if self.args.plot and self.path is not None:
+            from ..plots import decay_figure, save_figure
+            panels = [(f"mode {c.mode} ({c.direction}) at {c.speed:g} rad/s", c.trace.t, c.trace.amplitude,
+                       c.trace.envelope,
+                       f"frequency {c.predicted_frequency:.3f} pred, {c.observed_frequency:.3f} obs (rad/s)\n"
+                       f"log dec   {c.predicted_log_dec:.5f} pred, {c.observed_log_dec:.5f} obs")
+                      for c in report.checks]
+            stem = self.path.with_suffix("")
+            stem.parent.mkdir(exist_ok=True)
+            self.figures.append(save_figure(decay_figure(panels), f"{stem}-decay.png"))
 
     def _stem(self) -> Path | None:
         """Where --plot's figures go (the log's path without its suffix), or None without --plot."""

@@ -265,17 +265,20 @@ def run_verify_damping(args, rotor) -> int:
     if args.engine not in (None, "python"):
         raise UsageError(f"--damping runs from a modal initial state, which only the python engine takes; "
                          f"got --engine {args.engine}")
-    if args.log or args.plot:
-        raise UsageError("--damping writes no Rerun log or figures yet: drop --log/--plot")
     tolerance = DEFAULT_FREQUENCY_TOLERANCE_PCT if args.tolerance is None else args.tolerance
-    try:
-        report = verify_damping(rotor, args.speed, default_modes(args), args.scheme, tolerance)
-    except VerificationError as err:
-        raise UsageError(f"{args.rotor}: {err}") from None
+    with Session(args, "verify", rotor, {"engine": "python", "check": "damping"}) as logs:
+        try:
+            report = verify_damping(rotor, args.speed, default_modes(args), args.scheme, tolerance)
+        except VerificationError as err:
+            raise UsageError(f"{args.rotor}: {err}") from None
+        text = format_damping_report(report)
+        logs.record_damping(report, text)
     if args.json:
-        print_json(with_units(report.to_dict(), unit_of(args), ("speed",)))
+        print_json(with_units({**report.to_dict(), "log": logs.written, "figures": [str(f) for f in logs.figures]},
+                              unit_of(args), ("speed",)))
     else:
-        print(format_damping_report(report))
+        print(text)
+        _print_outputs(logs)
     sys.stdout.flush()
     return 0 if report.passed else 1
 

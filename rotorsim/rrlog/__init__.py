@@ -12,9 +12,10 @@ Modules: :mod:`.writer` (the file, ids, timelines, events, finalizing),
 :mod:`.runs` (time series and decimated geometry of a run), :mod:`.geometry`
 (the rotor in 3D), :mod:`.charts` and :mod:`.diagrams` (static charts:
 amplitude vs spin speed, Campbell), :mod:`.views` (run-up diagnostics: Bode,
-polar, cascade), :mod:`.summary` (critical speeds,
-checks, tables), :mod:`.blueprint` (the dashboard), :mod:`.reader`.
+polar, cascade), :mod:`.damping` (the decay traces of ``verify --damping``),
+:mod:`.summary` (critical speeds, checks, tables), :mod:`.blueprint` (the dashboard), :mod:`.reader`.
 """
+from .damping import log_damping
 from .diagrams import log_amplitude_chart, log_campbell
 from .geometry import log_rotor
 from .names import APPLICATION_ID, SPEED_TIMELINE, TIME
@@ -25,6 +26,6 @@ from .views import log_diagnostics
 from .writer import RunLog, default_path, slug, utc_stamp
 
 __all__ = ["APPLICATION_ID", "Recording", "RecordingError", "RunLog", "SPEED_TIMELINE", "Series", "TIME",
-           "default_path", "log_amplitude_chart", "log_campbell", "log_critical_speeds", "log_diagnostics", "log_rotor",
-           "log_runup", "log_verification", "open_recording", "read_series", "runup_table", "slug",
-           "utc_stamp"]
+           "default_path", "log_amplitude_chart", "log_campbell", "log_critical_speeds", "log_damping",
+           "log_diagnostics", "log_rotor", "log_runup", "log_verification", "open_recording", "read_series",
+           "runup_table", "slug", "utc_stamp"]

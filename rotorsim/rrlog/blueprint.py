@@ -4,7 +4,9 @@ Top row: the orbit of each run (a trail of about one whirl turn behind the
 time cursor), amplitude against spin speed (static charts, predicted critical
 speeds marked) and the Campbell diagram.  Second row (when a run was
 diagnosed): the Bode plot's amplitude and phase, the polar plot and the
-full-spectrum cascade, one tab per diagnosed run or check.  Then: spin speed and |z|
+full-spectrum cascade, one tab per diagnosed run or check.  For ``verify --damping``: the decay
+of each damping check (|q| of the modal coordinate and its fitted envelope against time), one tab per
+check.  Then: spin speed and |z|
 against time, and the deflected shaft in 3D.  Bottom row: the critical-speed
 table, the run's report, and the event log.  A run with several runs or
 checks gets one tab per run or check.
@@ -61,6 +63,12 @@ def _diagnostic_views(layout) -> list:
     return [_tabs(v, name) for v, name in zip(views, names, strict=True)]
 
 
+def _damping_views(layout) -> list:
+    """One time-series view per damping check: |q| of the modal coordinate and its fitted envelope."""
+    return [rrb.TimeSeriesView(origin=f"/{path}", contents=["$origin/amplitude", "$origin/envelope"], name=title)
+            for path, title in layout.damping]
+
+
 def _row(*parts):
     present = [p for p in parts if p is not None]
     return rrb.Horizontal(*present) if present else None
@@ -76,9 +84,11 @@ def default_blueprint(layout) -> rrb.Blueprint:
     top = _row(_tabs(_orbit_views(layout), "orbits"), _tabs(amplitude, "amplitude vs spin speed"),
                _tabs(campbell, "Campbell"))
     diagnostics = _row(*_diagnostic_views(layout))
+    damping = _row(_tabs(_damping_views(layout), "damping checks"))
     middle = _row(_tabs(_series_views(layout), "time series"), _tabs(_shape_views(layout), "deflected shaft"))
     bottom = _row(_tabs(documents, "tables"), rrb.TextLogView(origin=f"/{EVENTS}", name="events"))
-    rows = [(r, share) for r, share in ((top, 4), (diagnostics, 4), (middle, 3), (bottom, 2)) if r is not None]
+    rows = [(r, share) for r, share in ((top, 4), (diagnostics, 4), (damping, 4), (middle, 3), (bottom, 2))
+            if r is not None]
     return rrb.Blueprint(rrb.Vertical(*[r for r, _ in rows], row_shares=[share for _, share in rows]),
                          rrb.BlueprintPanel(state="collapsed"), rrb.SelectionPanel(state="collapsed"),
                          rrb.TimePanel(state="collapsed", timeline=TIME, play_state="paused"),

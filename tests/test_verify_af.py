@@ -93,3 +93,26 @@ def test_bad_rate_scale_is_refused():
 
     with pytest.raises(VerificationError, match=r"rate_scale must be > 0 and finite, got -1.0"):
         verify(load_rotor(DAMPED), modes=1, ratios=(1.0,), rate_scale=-1.0)
+
+
+def test_inspect_measures_the_af_again_from_the_logged_runs(tmp_path, capsys):
+    """Independent recomputation: `rotorsim inspect` rebuilds each check's runs from the logged samples
+    and measures their AF again (verification.amplification.measured_af): equal to what verify --json
+    reported to 1e-9, exit 0; the log's table has the AF column."""
+    import json
+
+    from rotorsim import rrlog
+    from rotorsim.cli import main
+
+    log = tmp_path / "verify.rrd"
+    assert main(["verify", DAMPED, "--modes", "1", "--ratios", "1", "--engine", "fmu", "--log", str(log),
+                 "--json"]) == 0
+    (reported,) = json.loads(capsys.readouterr().out)["checks"]
+    assert main(["inspect", str(log), "--json"]) == 0
+    doc = json.loads(capsys.readouterr().out)
+    (again,) = doc["recomputed"]["checks"]
+    assert doc["agrees"] is True
+    assert again["measured_af_runs"] == pytest.approx(reported["measured_af_runs"], rel=1e-9)
+    assert again["predicted_af"] == reported["predicted_af"]
+    table = rrlog.open_recording(log).static("summary/table")["TextDocument:text"][0]
+    assert f"{reported['measured_af']:.1f} / {reported['predicted_af']:.1f}" in table

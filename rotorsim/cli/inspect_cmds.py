@@ -12,12 +12,15 @@ does not, 2 when the file cannot be read.
 """
 from __future__ import annotations
 
+import math
 from pathlib import Path
 
 from .common import UsageError, print_json
 from .units_args import add_units_arg, speed_text, unit_of, with_units
 
 CHECK_KEYS = ("observed_up", "observed_down", "observed", "error_pct", "pass")
+#: The AF recomputed from the logged runs: the same float64 samples through the same code.
+AF_RTOL = 1e-9
 #: Speed fields of the JSON (converted with --units).
 SPEED_KEYS = ("peak_speed", "reported_peak_speed", "predicted", "expected_peak", "observed_up", "observed_down",
               "observed", "window")
@@ -63,7 +66,11 @@ def _runup_peaks(recording) -> tuple[list, bool]:
 def _verification(recording):
     """(recomputed report as a dict, the reported values, whether they agree, the recomputed Report)."""
     from verification.agreement import Check, Report
+    from verification.amplification import Amplification, measured_af
     from verification.sweep import SweepPlan
+
+    def known(value):
+        return None if value is None or math.isnan(value) else float(value)
 
     summary = recording.static("checks")
     checks, reported = [], []
@@ -75,16 +82,31 @@ def _verification(recording):
         plan = SweepPlan(v["plan_low"], v["plan_high"], v["plan_rate"], v["plan_dt"], v["plan_sweep_shift"])
         # as the verifier finds them
         observed_up, observed_down = (run.peak(node, refine=True)[1] for run in (up, down))
+        af = None
+        if "predicted_af" in v:       # measured again from the logged runs; the prediction as logged
+            af = Amplification(measured_af(up, node, v["ratio"], v["direction"]),
+                               measured_af(down, node, v["ratio"], v["direction"]), known(v["predicted_af"]),
+                               v["af_zeta"])
         checks.append(Check(int(v["mode"]), v["ratio"], v["predicted"], v["damping_ratio"], v["expected"],
-                            observed_up, observed_down, v["tolerance_pct"], v["at"], plan, (up, down)))
+                            observed_up, observed_down, v["tolerance_pct"], v["at"], plan, (up, down), af=af))
         reported.append({"observed_up": v["observed_up"], "observed_down": v["observed_down"],
-                         "observed": v["observed"], "error_pct": v["error_pct"], "pass": v["passed"]})
+                         "observed": v["observed"], "error_pct": v["error_pct"], "pass": v["passed"],
+                         **({} if af is None else {"measured_af_runs": [known(v["measured_af_up"]),
+                                                                        known(v["measured_af_down"])]})})
     report = Report(_one(summary, "rotor"), _one(summary, "scheme"), _one(summary, "reference"),
                     _one(summary, "engine"), _one(summary, "tolerance_pct"), tuple(checks), _one(summary, "wall_time"))
     recomputed = report.to_dict()
     agrees = bool(recomputed["pass"] == _one(summary, "passed")) and all(
-        c[k] == r[k] for c, r in zip(recomputed["checks"], reported, strict=False) for k in CHECK_KEYS)
+        c[k] == r[k] for c, r in zip(recomputed["checks"], reported, strict=False) for k in CHECK_KEYS) and all(
+        _same_af(c["measured_af_runs"], r["measured_af_runs"])
+        for c, r in zip(recomputed["checks"], reported, strict=False) if "measured_af_runs" in r)
     return recomputed, {"pass": _one(summary, "passed"), "checks": reported}, agrees, report
+
+
+def _same_af(again: list, logged: list) -> bool:
+    """The AF of each run recomputed equals the logged one (to AF_RTOL; both None alike)."""
+    return all((a is None and b is None) or (a is not None and b is not None and math.isclose(a, b, rel_tol=AF_RTOL))
+               for a, b in zip(again, logged, strict=True))
 
 
 def run_inspect(args) -> int:

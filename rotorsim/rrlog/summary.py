@@ -2,8 +2,8 @@
 
 - ``critical`` (static): the predicted forward and backward critical speeds.
 - ``checks/check<i>`` (static, ``verify``): one verification check, its
-  prediction, the peaks the run-ups found, the verdict, and the names of its
-  two runs; ``checks`` (static): the report's settings and overall verdict.
+  prediction, the peaks the run-ups found, the AF of each run and 1/(2 zeta),
+  the verdict, and the names of its two runs; ``checks`` (static): the report's settings and overall verdict.
 - ``summary/table``: the same as a markdown table; ``summary/report``: the
   report as the command printed it.
 
@@ -45,13 +45,21 @@ def runup_table(critical: CriticalSpeeds, peaks) -> str:
     return "\n".join(rows)
 
 
+def _af(check) -> str:
+    """The check's measured (mean of its runs) and predicted AF, "measured / predicted" ("-" where unknown)."""
+    af = getattr(check, "af", None)
+    if af is None:
+        return "-"
+    return " / ".join("-" if v is None else f"{v:.1f}" for v in (af.measured, af.predicted))
+
+
 def verification_table(report) -> str:
     rows = ["| mode | n | direction | predicted | zeta % | expected | run-up | run-down | observed | error % "
-            "| verdict |", "|---:|---:|---|---:|---:|---:|---:|---:|---:|---:|---|"]
+            "| AF measured / 1/(2 zeta) | verdict |", "|---:|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---|"]
     for c in report.checks:
         rows.append(f"| {c.mode} | {c.ratio:+g} | {c.direction} | {c.predicted:.2f} | {100 * c.damping_ratio:.3f} "
                     f"| {c.expected:.2f} | {c.observed_up:.2f} | {c.observed_down:.2f} | {c.observed:.2f} "
-                    f"| {c.error_pct:+.3f} | {'pass' if c.passed else '**FAIL**'} |")
+                    f"| {c.error_pct:+.3f} | {_af(c)} | {'pass' if c.passed else '**FAIL**'} |")
     verdict = "all checks pass" if report.passed else "some checks FAIL"
     return "\n".join(rows + ["", f"**{verdict}** (tolerance {report.tolerance_pct:g} %, speeds in rad/s)"])
 
@@ -60,6 +68,11 @@ def _check_values(check, up: str, down: str) -> dict:
     values = {f: getattr(check, f) for f in CHECK_FIELDS}
     values.update({f"plan_{f}": getattr(check.plan, f) for f in PLAN_FIELDS})
     values.update(passed=bool(check.passed), up_run=up, down_run=down)
+    af = getattr(check, "af", None)
+    if af is not None:      # the AF of the runs and 1/(2 zeta) (NaN where unknown)
+        values.update({k: np.nan if v is None else v for k, v in (
+            ("measured_af_up", af.measured_up), ("measured_af_down", af.measured_down),
+            ("predicted_af", af.predicted), ("af_zeta", af.zeta))})
     return {k: (float(v) if isinstance(v, (float, np.floating)) else v) for k, v in values.items()}
 
 

@@ -9,7 +9,9 @@ run-down through a window clear of the other critical speeds of that ratio
 (sampled every :data:`~rotorsim.simulation.SPARSE_SAMPLES` steps, the peak
 refined by a parabola through the largest sample and its neighbours),
 and their mean, which cancels the first-order sweep shift, is compared with
-the prediction moved by the steady-state damping shift.
+the prediction moved by the steady-state damping shift.  Each check also
+reports the amplification factor of its two runs next to 1/(2 zeta) of the
+damped mode (:mod:`verification.amplification`; not part of the verdict).
 
 ``reference="same"`` simulates the very matrices the prediction came from
 (a check of the fixed-ratio method itself); ``"refined"`` simulates the

@@ -35,11 +35,11 @@ import numpy as np
 
 from rotorsim.assembly import Model
 from rotorsim.excitation import BackwardForce, Unbalance
-from rotorsim.modal import modal
 from rotorsim.profiles import SpeedProfile
 from rotorsim.simulation import Engine, RunRequest, RunupResult, refined_peak
 from rotorsim.synchronous import SynchronousCritical, synchronous_critical_speeds
 
+from .amplification import damped_zeta
 from .sweep import SweepPlan, damping_shift, plan
 
 
@@ -51,8 +51,7 @@ def critical_speeds(model: Model, modes: int) -> tuple[SynchronousCritical, ...]
 
 def modal_zeta(model: Model, speed: float, modes: int) -> float:
     """zeta of the damped mode at spin ``speed`` whose whirl frequency is closest to ``speed``."""
-    found = modal(model, [speed], modes=modes)[0].modes
-    return min(found, key=lambda m: abs(m.frequency - speed)).damping_ratio
+    return damped_zeta(model, speed, speed, modes)
 
 
 def orbit_shape(critical: SynchronousCritical) -> np.ndarray:

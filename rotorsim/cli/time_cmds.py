@@ -65,6 +65,9 @@ def register(sub) -> None:
     p.add_argument("--dt", type=finite_float, help="time step of every run (s; default: omega h = 0.03 at the "
                    "top of each run's window)")
     _add_coarse_arg(p)
+    p.add_argument("--rate-scale", type=finite_float, default=1.0, metavar="F",
+                   help="multiply each planned sweep rate by F (< 1: slower runs whose measured AF comes "
+                   "closer to 1/(2 zeta); default 1)")
     p.add_argument("--engine", choices=ENGINES, help=f"simulator (default: {ENGINES[0]}; with --damping python, "
                    "the only engine that starts from a modal state)")
     add_log_args(p)
@@ -229,7 +232,7 @@ def run_verify(args) -> int:
                                 progress=lambda label, done, total: bar.update(done, total, label),
                                 on_run=logs.on_run, snapshots=logs.snapshots,
                                 sample_every=1 if logs.records else SPARSE_SAMPLES,
-                                dt=args.dt, allow_coarse_step=args.allow_coarse_step)
+                                dt=args.dt, allow_coarse_step=args.allow_coarse_step, rate_scale=args.rate_scale)
         except VerificationError as err:
             raise UsageError(f"{args.rotor}: {err}") from None
         except StepError as err:
@@ -262,17 +265,20 @@ def run_verify_damping(args, rotor) -> int:
     if args.engine not in (None, "python"):
         raise UsageError(f"--damping runs from a modal initial state, which only the python engine takes; "
                          f"got --engine {args.engine}")
-    if args.log or args.plot:
-        raise UsageError("--damping writes no Rerun log or figures yet: drop --log/--plot")
     tolerance = DEFAULT_FREQUENCY_TOLERANCE_PCT if args.tolerance is None else args.tolerance
-    try:
-        report = verify_damping(rotor, args.speed, default_modes(args), args.scheme, tolerance)
-    except VerificationError as err:
-        raise UsageError(f"{args.rotor}: {err}") from None
+    with Session(args, "verify", rotor, {"engine": "python", "check": "damping"}) as logs:
+        try:
+            report = verify_damping(rotor, args.speed, default_modes(args), args.scheme, tolerance)
+        except VerificationError as err:
+            raise UsageError(f"{args.rotor}: {err}") from None
+        text = format_damping_report(report)
+        logs.record_damping(report, text)
     if args.json:
-        print_json(with_units(report.to_dict(), unit_of(args), ("speed",)))
+        print_json(with_units({**report.to_dict(), "log": logs.written, "figures": [str(f) for f in logs.figures]},
+                              unit_of(args), ("speed",)))
     else:
-        print(format_damping_report(report))
+        print(text)
+        _print_outputs(logs)
     sys.stdout.flush()
     return 0 if report.passed else 1
 

@@ -20,6 +20,7 @@ import pytest
 
 from rotorsim.campaign import load_campaign
 from rotorsim.campaign.ucs import ucs_map
+from rotorsim.campaign.variants import Variant
 from rotorsim.cli import main
 from verification.paper import load_table
 
@@ -52,8 +53,8 @@ at = 0.6
 type = "spring"
 k = {k!r}
 {damping}"""
-#: Heavy stationary damping (about 20 % in mode 1): short verify run-ups.
-HEAVY = "[damping]\nalpha = 97.7\nbeta = 2.5e-4\n"
+#: Heavy stationary damping (about 10 % in mode 1): short verify run-ups, peaks well inside their windows.
+HEAVY = "[damping]\nalpha = 48.85\nbeta = 1.25e-4\n"
 SWEEP = 'rotor = "rotor.toml"\nmodes = {modes}\n[[vary]]\nkeys = ["support.1.k", "support.2.k"]\nvalues = {values}\n'
 
 
@@ -148,43 +149,66 @@ def test_resume_after_removing_half_the_rows_recomputes_only_those(tmp_path, cap
 
 
 
-def _kill_a_busy_worker(client, killed: list, after: float = 1.0):
-    """Wait until a worker is running a task, let it run ``after`` s, then SIGKILL its process; record when."""
+def _kill_a_worker_mid_campaign(client, out, killed: list) -> None:
+    """Once ``out`` holds some rows (the first chunk's are written at once), SIGKILL a worker process
+    that is running a chunk; record when, which variants that chunk held (read from the worker's
+    executing task just before the kill) and the variants the file had then."""
+
+    def executing(dask_worker):   # defined here so that cloudpickle sends it by value to the worker
+        return sorted(v.index for ts in dask_worker.state.executing for arg in ts.run_spec.args
+                      if isinstance(arg, list) for v in arg if isinstance(v, Variant))
+
     pids = client.run(os.getpid)
     deadline = time.monotonic() + 60
     while time.monotonic() < deadline:
-        busy = [w for w, tasks in client.processing().items() if tasks]
-        if busy:
-            time.sleep(after)
-            os.kill(pids[busy[0]], signal.SIGKILL)
-            killed.append(time.monotonic())
-            return
-        time.sleep(0.05)
+        if out.exists():
+            for worker in client.processing():
+                running = client.run(executing, workers=[worker]).get(worker)
+                if running:
+                    os.kill(pids[worker], signal.SIGKILL)
+                    killed.append((time.monotonic(), running, set(pq.read_table(out).column("variant").to_pylist())))
+                    return
+        time.sleep(0.02)
 
 
-def test_killed_worker_during_a_verify_campaign_loses_nothing_and_doubles_nothing(tmp_path, capsys, cluster):
-    """Issue 15 item 3: a worker killed (SIGKILL) while it runs a verify task is replaced by its nanny and
-    Dask re-runs the task: every variant is in the table exactly once, every row "ok"; the summary's worst
-    error is the table's largest |error_pct|, and --plot writes the error histogram.  Kept small for the
-    test's time: 2 variants, one task each, python engine, mode 1 forward, a 4-element Example 2 with
-    heavy damping (short run-ups)."""
+def test_killed_worker_during_a_40_variant_verify_campaign_loses_nothing_and_doubles_nothing(
+        tmp_path, capsys, cluster):
+    """Issue 15 item 3, at the issue's size: a worker killed (SIGKILL) during a 40-variant verify campaign,
+    after the first rows are in the file and while it runs a chunk of variants, is replaced by its nanny and
+    Dask re-runs that chunk: every variant is in the table exactly once, every row "ok", and each re-run
+    variant's row equals a direct `rotorsim verify --engine fmu --no-log` run of a rotor file written here with that
+    disc mass (not by the campaign's key code).  The summary's worst error is the table's largest
+    |error_pct|, and --plot writes the error histogram.  Cheap variants keep it fast: a 4-element Example 2
+    with heavy damping (short run-ups), mode 1 forward, the FMU engine (about 0.2 s a variant)."""
     local, client = cluster
+    masses = np.linspace(0.8, 1.2, 40)
     campaign = ('rotor = "rotor.toml"\nanalysis = "verify"\nmodes = 1\nratios = [1.0]\ntolerance = 5.0\n'
-                '[[vary]]\nkeys = ["disc.1.mass"]\nvalues = [0.9, 1.1]\n')
+                'engine = "fmu"\n[[vary]]\nkeys = ["disc.1.mass"]\nvalues = { linspace = [0.8, 1.2, 40] }\n')
     path = write_campaign(tmp_path, campaign, example2(k=1e10, e1=2, e2=2, damping=HEAVY))
+    out = tmp_path / "v.parquet"
     killed: list = []
-    killer = threading.Thread(target=_kill_a_busy_worker, args=(client, killed))
+    killer = threading.Thread(target=_kill_a_worker_mid_campaign, args=(client, out, killed))
     killer.start()
-    summary = cli_json(capsys, path, "-o", tmp_path / "v.parquet", "--scheduler", local.scheduler_address,
-                       "--plot")
+    summary = cli_json(capsys, path, "-o", out, "--scheduler", local.scheduler_address, "--plot")
     ended = time.monotonic()
     killer.join()
-    table = pq.read_table(tmp_path / "v.parquet").to_pydict()
-    assert killed and killed[0] < ended, "no worker was killed while the campaign ran"
-    assert table["variant"] == [1, 2] and table["status"] == ["ok"] * 2, table["error"]
-    assert summary["failures"] == 0 and summary["computed"] == 2
+    table = pq.read_table(out).to_pydict()
+    assert killed and killed[0][0] < ended, "no worker was killed while the campaign ran"
+    _, rerun, done_before = killed[0]
+    assert done_before and not set(rerun) & done_before and len(done_before) + len(rerun) < 40
+    assert table["variant"] == list(range(1, 41)) and table["status"] == ["ok"] * 40, table["error"]
+    np.testing.assert_allclose(table["disc.1.mass"], masses, rtol=1e-15)
+    assert summary["failures"] == 0 and summary["computed"] == 40
+    for i in rerun:
+        rotor = tmp_path / f"direct{i}.toml"
+        rotor.write_text(example2(k=1e10, mass=table["disc.1.mass"][i - 1], e1=2, e2=2, damping=HEAVY))
+        assert main(["verify", str(rotor), "--modes", "1", "--ratios", "1", "--tolerance", "5", "--engine", "fmu",
+                     "--no-log", "--json"]) == 0
+        check = json.loads(capsys.readouterr()[0])["checks"][0]
+        assert [table[f"{q}_1_+1"][i - 1] for q in ("predicted", "observed", "error_pct", "pass")] == \
+            [check["predicted"], check["observed"], check["error_pct"], check["pass"]]
     errors = table["error_pct_1_+1"]
-    assert all(abs(e) < 5.0 for e in errors)
+    assert table["pass_1_+1"] == [True] * 40 and all(abs(e) < 5.0 for e in errors)
     assert summary["worst_error_pct"] == max(errors, key=abs) and summary["worst_check"] == "1_+1"
     figure = tmp_path / "v-errors.png"
     assert summary["figures"] == [str(figure)] and figure.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"

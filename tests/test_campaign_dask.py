@@ -8,11 +8,13 @@ computes only the missing variants).  Local clusters use 2 worker processes at m
 """
 import json
 import os
+import re
 import signal
 import subprocess
 import sys
 import threading
 import time
+import urllib.request
 
 import numpy as np
 import pyarrow.parquet as pq
@@ -79,21 +81,28 @@ def cluster():
         yield local, client
 
 
-def cli_json(capsys, *argv) -> dict:
+def cli_run(capsys, *argv) -> tuple[dict, str]:
+    """``rotorsim campaign ARGV --json``: (the summary, stderr)."""
     code = main(["campaign", *map(str, argv), "--json"])
     out, err = capsys.readouterr()
     assert code == 0, err
-    return json.loads(out)
+    return json.loads(out), err
+
+
+def cli_json(capsys, *argv) -> dict:
+    return cli_run(capsys, *argv)[0]
 
 
 def test_stiffness_sweep_on_two_workers_equals_direct_runs_and_serial(tmp_path, capsys, cluster):
     """Issue 15: a 20-variant stiffness sweep on a LocalCluster of 2 worker processes (reached through
     --scheduler) gives exactly the critical speeds of 20 direct `rotorsim critical` runs (rotor files
     written here with k in them), and the same campaign with --workers 1 (serial, in this process) gives
-    the same table."""
+    the same table.  On the scheduler's cluster the command names its dashboard (Dask's own link) on stderr."""
     stiffness = np.logspace(4.0, 9.0, 20)
     path = write_campaign(tmp_path, SWEEP.format(modes=2, values="{ logspace = [4.0, 9.0, 20] }"), example2())
-    cluster = cli_json(capsys, path, "-o", tmp_path / "two.parquet", "--scheduler", cluster[0].scheduler_address)
+    local, client = cluster
+    cluster, err = cli_run(capsys, path, "-o", tmp_path / "two.parquet", "--scheduler", local.scheduler_address)
+    assert f"rotorsim: Dask dashboard: {client.dashboard_link}\n" in err
     serial = cli_json(capsys, path, "-o", tmp_path / "one.parquet", "--workers", 1)
     assert cluster["variants"] == serial["variants"] == 20 and cluster["failures"] == 0
     two, one = pq.read_table(tmp_path / "two.parquet"), pq.read_table(tmp_path / "one.parquet")
@@ -234,17 +243,25 @@ def test_ctrl_c_stops_the_cluster_and_leaves_a_valid_file(tmp_path):
     """Issue 15 item 3: Ctrl-C (SIGINT to the command's process group, as a terminal sends it) during a
     campaign on a LocalCluster of 2 workers: exit status 130, "interrupted" and no traceback on stderr, no
     process of the group left (the cluster is stopped), and the file is a valid Parquet table of finished
-    variants only, each once."""
+    variants only, each once.  Before that, item 2: the first stderr line is the LocalCluster's dashboard
+    address, and a web request to it while the campaign runs is answered (HTTP 200, Dask's status page)."""
     path = write_campaign(tmp_path, SWEEP.format(modes=2, values="{ logspace = [4.0, 9.0, 1000] }"), example2())
     out = tmp_path / "r.parquet"
     argv = [sys.executable, "-m", "rotorsim.cli", "campaign", str(path), "-o", str(out), "--workers", "2"]
     proc = subprocess.Popen(argv, stdout=subprocess.PIPE, stderr=subprocess.PIPE, env=ROOT_ENV,
                             start_new_session=True, text=True)
+    assert proc.stderr is not None
+    first = proc.stderr.readline()
+    link = re.fullmatch(r"rotorsim: Dask dashboard: (http://127\.0\.0\.1:\d+/status)\n", first)
+    assert link, first
+    with urllib.request.urlopen(link[1], timeout=30) as page:
+        assert page.status == 200 and b"Dask" in page.read()
     deadline = time.monotonic() + 90
     while not out.exists() and time.monotonic() < deadline and proc.poll() is None:
         time.sleep(0.1)
     os.killpg(proc.pid, signal.SIGINT)
-    _, err = proc.communicate(timeout=60)
+    _, rest = proc.communicate(timeout=60)
+    err = first + rest
     assert proc.returncode == 130, err
     assert "rotorsim: interrupted" in err and "Traceback" not in err
     assert _group_ends(proc.pid, 15.0), _group_processes(proc.pid)
@@ -252,3 +269,4 @@ def test_ctrl_c_stops_the_cluster_and_leaves_a_valid_file(tmp_path):
     variants = table.column("variant").to_pylist()
     assert 0 < len(variants) < 1000 and len(set(variants)) == len(variants)
     assert set(table.column("status").to_pylist()) == {"ok"}
+

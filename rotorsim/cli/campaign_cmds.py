@@ -10,7 +10,6 @@ variants it lacks.
 from __future__ import annotations
 
 import contextlib
-import importlib.util
 import logging
 import os
 import signal
@@ -58,28 +57,39 @@ def _analysis(campaign):
     return analysis_for(campaign)
 
 
+def dashboard_line(client) -> str | None:
+    """The stderr line naming the scheduler's Dask dashboard: the page of its web server (Dask's
+    "dashboard" service; where bokeh is missing, Dask serves a page there saying so), None if the
+    scheduler runs no web server."""
+    if "dashboard" not in client.scheduler_info().get("services", {}):
+        return None
+    return f"rotorsim: Dask dashboard: {client.dashboard_link}"
+
+
 @contextlib.contextmanager
 def _client(args):
-    """A Dask client for the run (None: serial, in this process); the local cluster closes on the way out."""
+    """A Dask client for the run (None: serial, in this process); the local cluster closes on the way out.
+    The scheduler's dashboard address goes to stderr."""
     if args.scheduler is None and (args.workers or os.cpu_count() or 1) == 1:
         yield None
         return
     from distributed import Client, LocalCluster
 
-    if args.scheduler is not None:
-        try:
-            client = Client(args.scheduler, timeout="10s")
-        except (OSError, TimeoutError, ValueError) as err:
-            raise UsageError(f"--scheduler {args.scheduler}: cannot connect: {err}") from None
-        with client:
-            yield client
-        return
-    dashboard = importlib.util.find_spec("bokeh") is not None   # the dashboard needs bokeh
-    with LocalCluster(n_workers=args.workers or os.cpu_count(), threads_per_worker=1, processes=True,
-                      silence_logs=logging.CRITICAL, dashboard_address=":0",   # a free port: no clash
-                      preload=[__name__]) as cluster, Client(cluster) as client:
-        if dashboard:
-            print(f"rotorsim: Dask dashboard at {client.dashboard_link}", file=sys.stderr)
+    with contextlib.ExitStack() as stack:
+        if args.scheduler is not None:
+            try:
+                client = stack.enter_context(Client(args.scheduler, timeout="10s"))
+            except (OSError, TimeoutError, ValueError) as err:
+                raise UsageError(f"--scheduler {args.scheduler}: cannot connect: {err}") from None
+        else:
+            cluster = stack.enter_context(LocalCluster(
+                n_workers=args.workers or os.cpu_count(), threads_per_worker=1, processes=True,
+                silence_logs=logging.CRITICAL, dashboard_address=":0",   # a free port: no clash
+                preload=[__name__]))
+            client = stack.enter_context(Client(cluster))
+        line = dashboard_line(client)
+        if line is not None:
+            print(line, file=sys.stderr)
         yield client
 
 

@@ -9,11 +9,12 @@ For each analysis the same campaign runs
   thread each; the cluster is started before the timing, its start-up is reported apart).
 
 Dask's overhead per variant is (cluster of 1 worker - plain loop) / variants; each time is the best
-of REPEATS runs (critical 3, verify 1).  The campaigns:
+of REPEATS runs.  The campaigns:
 critical, a 200-variant stiffness sweep of Example 2 (12 elements, 2 modes); verify, 4 disc
-masses of Example 2 with 1 % damping (4 elements, mode 1 forward, numpy engine); modal, a 50-variant
-sweep of kxx of both bearings of Example 2 (12 elements; kyy = 1e6 N/m, cxx = cyy = 100 N s/m;
-2 modes at 0 and 500 rad/s).
+masses of Example 2 with 1 % damping (4 elements, mode 1 forward, numpy engine, the campaign
+default); verify-fmu, 20 disc masses of the same rotor on the FMU engine (``engine = "fmu"``);
+modal, a 50-variant sweep of kxx of both bearings of Example 2 (12 elements; kyy = 1e6 N/m,
+cxx = cyy = 100 N s/m; 2 modes at 0 and 500 rad/s).
 
     python benchmarks/campaign_bench.py [--only modal] [--serial]   (--serial: no LocalCluster)
 """
@@ -33,10 +34,11 @@ from campbell_bench import machine
 
 from rotorsim.campaign import campaign_from_dict, run, variant_rotor, variants
 from rotorsim.campaign.analyses import CriticalAnalysis, ModalAnalysis
+from rotorsim.cli.engines import open_engine
 from verification.campaign import verify_analysis
 
 CASES = Path(__file__).resolve().parents[1] / "verification" / "cases"
-REPEATS = {"critical": 3, "verify": 1, "modal": 3}
+REPEATS = {"critical": 3, "verify": 1, "verify-fmu": 2, "modal": 3}
 
 
 def _rotor(case: str, springs: bool, bearings: bool = False) -> dict:
@@ -58,10 +60,13 @@ def campaigns():
     damped["damping"] = {"alpha": 4.8847, "beta": 1.2677e-5}
     verify = campaign_from_dict({"rotor": "m4", "analysis": "verify", "modes": 1, "ratios": [1.0], "vary": [
         {"keys": ["disc.1.mass"], "values": [0.9, 0.95, 1.05, 1.1]}]}, damped)
+    on_fmu = campaign_from_dict({"rotor": "m4", "analysis": "verify", "modes": 1, "ratios": [1.0], "engine": "fmu",
+                                 "vary": [{"keys": ["disc.1.mass"], "values": {"linspace": [0.9, 1.1, 20]}}]}, damped)
     modal = campaign_from_dict({"rotor": "m12", "analysis": "modal", "modes": 2, "speeds": [0.0, 500.0], "vary": [
         {"keys": ["support.1.kxx", "support.2.kxx"], "values": {"logspace": [5.0, 8.0, 50]}}]},
         _rotor("ganguly2016-ex2-m12.toml", springs=False, bearings=True))
     return [("critical", critical, CriticalAnalysis(2)), ("verify", verify, verify_analysis(verify)),
+            ("verify-fmu", on_fmu, verify_analysis(on_fmu, open_engine)),
             ("modal", modal, ModalAnalysis(2, (0.0, 500.0)))]
 
 
@@ -116,9 +121,9 @@ def main() -> None:
                 rows.append((name, f"LocalCluster, {workers} worker(s)", n, timed(name, campaign, analysis, client)))
     plain = {r[0]: r[3] for r in rows if r[1] == "plain loop"}
     print(f"load average {os.getloadavg()[0]:.1f} at the end; best of {REPEATS} runs")
-    print(f"{'analysis':9} {'how':26} {'variants':>8} {'wall s':>8} {'variants/s':>10} {'vs plain, ms/variant':>21}")
+    print(f"{'analysis':10} {'how':26} {'variants':>8} {'wall s':>8} {'variants/s':>10} {'vs plain, ms/variant':>21}")
     for name, how, n, wall in rows:
-        print(f"{name:9} {how:26} {n:8d} {wall:8.2f} {n / wall:10.2f} {1e3 * (wall - plain[name]) / n:21.2f}")
+        print(f"{name:10} {how:26} {n:8d} {wall:8.2f} {n / wall:10.3g} {1e3 * (wall - plain[name]) / n:21.2f}")
 
 
 if __name__ == "__main__":

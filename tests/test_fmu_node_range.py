@@ -72,3 +72,19 @@ def test_a_gap_is_described_and_its_error_names_the_nearest_free_nodes(tmp_path)
         with pytest.raises(FMUCallError, match="the nearest free nodes are 5 and 7"):
             with slave.checked():
                 slave.fmu.setInteger([v.BACKWARD_NODE], [6])
+
+
+def test_the_direct_hot_calls_still_raise_with_the_fmus_message(tmp_path):
+    """fmi2DoStep and fmi2GetReal go to the library directly (rotorsim/fmu/slave.py), not through fmpy's
+    wrapper: a refused step (communicationStepSize <= 0, which the FMU rejects) and an unknown value
+    reference still raise FMUCallError naming the function and carrying what the FMU logged."""
+    path = build_fmu(assemble(_rotor((0.0, 0.6))), tmp_path / "r.fmu", [Unbalance(0.2, 1e-4)], internal_step=1e-5)
+    with RotorSlave(path) as slave:
+        slave.initialize(0.0, 1.0, 100.0, 0.0)
+        with pytest.raises(FMUCallError, match="fmi2DoStep") as info, slave.checked():
+            slave.step(0.0, -1e-3)
+        assert any("communicationStepSize > 0" in m for m in info.value.messages), info.value.messages
+    with RotorSlave(path) as slave:
+        slave.initialize(0.0, 1.0, 100.0, 0.0)
+        with pytest.raises(FMUCallError, match="fmi2GetReal"), slave.checked():
+            slave.reader([999_999]).read()

@@ -74,37 +74,37 @@ def run_on(slave: RotorSlave, request: RunRequest, progress: Progress | None = N
     speed = profile.speed(t)
     slope = profile.accel((t[:-1] + t[1:]) / 2)
     n_nodes = request.model.rotor.n_nodes
-    zrec = np.zeros((len(samples), len(request.nodes)), dtype=complex)
-    angle = np.zeros(len(samples))
     read = slave.reader([v.ANGLE] + output_vrs_of(slave.description, request.nodes))
+    raw = np.zeros((len(samples), len(read.array)))   # angle, x, y per node: one row per sample
     shape_read = slave.reader(output_vrs_of(slave.description, range(n_nodes))) if request.snapshots else None
     snap_at = request.snapshot_samples()
     shapes_t, shapes = [], []
     steps = len(t) - 1
     every = progress_stride(steps)
+    # Python floats and bools in the loop: numpy scalars cost more per step than the FMU's internal step.
+    times, speeds, slopes, sampled = t.tolist(), speed.tolist(), slope.tolist(), is_sample.tolist()
     slave.reset()
     slave.set_parameters(params.real_values(), params.integer_values())
-    slave.initialize(0.0, float(t[-1]), float(speed[0]), float(slope[0]))
+    slave.initialize(0.0, times[-1], speeds[0], slopes[0])
     n = 0
     with slave.checked():
         for k in range(steps + 1):
             if k:
-                if k > 1 and slope[k - 1] != slope[k - 2]:   # the FMU recomputes its acceleration then
-                    slave.set_speed(speed[k - 1], slope[k - 1])
-                slave.step(t[k - 1], t[k] - t[k - 1])
+                if k > 1 and slopes[k - 1] != slopes[k - 2]:   # the FMU recomputes its acceleration then
+                    slave.set_speed(speeds[k - 1], slopes[k - 1])
+                slave.step(times[k - 1], times[k] - times[k - 1])
                 if progress is not None and k % every == 0:
                     progress(k, steps)
-            if not is_sample[k]:
+            if not sampled[k]:
                 continue
-            out = read.read()
-            angle[n] = out[0]
-            zrec[n] = out[1::2] + 1j * out[2::2]
+            raw[n] = read.read()
             if shape_read is not None and n in snap_at:
-                s = shape_read.read()
-                shapes_t.append(t[k])
-                shapes.append(s[0::2] + 1j * s[1::2])
+                out = shape_read.read()
+                shapes_t.append(times[k])
+                shapes.append(out[0::2] + 1j * out[1::2])
             n += 1
         slave.fmu.terminate()
+    angle, zrec = raw[:, 0], raw[:, 1::2] + 1j * raw[:, 2::2]
     return result_of(request, samples, profile.speed(samples), angle, zrec, shapes_t, shapes)
 
 

@@ -2,7 +2,11 @@
 
 Each failing call raises :class:`~rotorsim.fmu.errors.FMUCallError` naming the
 function and carrying what the FMU logged.  The hot calls (set the speed and
-its slope, step, read the outputs) use preallocated ctypes arrays.
+its slope, step, read the outputs) use preallocated ctypes arrays, and the two
+called once per sample (fmi2DoStep, fmi2GetReal) go to the library directly
+through prototypes of their own, status checked here: fmpy's wrapper of each
+call (its optional call logger, its status check) costs more than the FMU's
+internal step itself.
 """
 from __future__ import annotations
 
@@ -29,6 +33,11 @@ from . import variables as v
 from .errors import FMUCallError
 
 FMI2_ERROR = 3
+#: fmi2Status values above this are failures (fmi2OK = 0, fmi2Warning = 1).
+FMI2_WARNING = 1
+_DO_STEP = ctypes.CFUNCTYPE(ctypes.c_int, ctypes.c_void_p, fmi2Real, fmi2Real, ctypes.c_int)
+_GET_REAL = ctypes.CFUNCTYPE(ctypes.c_int, ctypes.c_void_p, ctypes.POINTER(fmi2ValueReference), ctypes.c_size_t,
+                             ctypes.POINTER(fmi2Real))
 
 
 class RotorSlave:
@@ -51,6 +60,8 @@ class RotorSlave:
         self.fmu = FMU2Slave(guid=self.description.guid, unzipDirectory=unzipped, instanceName=instance_name,
                              modelIdentifier=self.description.coSimulation.modelIdentifier)
         self._instantiate()
+        self._do_step = _DO_STEP(("fmi2DoStep", self.fmu.dll))
+        self._get_real = _GET_REAL(("fmi2GetReal", self.fmu.dll))
         self._speed = (fmi2ValueReference * 1)(v.SPEED)
         self._value = (fmi2Real * 1)()
         self._order = (fmi2Integer * 1)(1)
@@ -119,7 +130,9 @@ class RotorSlave:
         f.fmi2SetRealInputDerivatives(c, self._speed, 1, self._order, self._value)
 
     def step(self, t: float, h: float) -> None:
-        self.fmu.fmi2DoStep(self.fmu.component, t, h, fmi2True)
+        status = self._do_step(self.fmu.component, t, h, fmi2True)
+        if status > FMI2_WARNING:
+            raise FMICallException(function="fmi2DoStep", status=status)
 
     def reader(self, vrs) -> Reader:
         """A reader of the Real values of ``vrs`` into a numpy array."""
@@ -137,8 +150,10 @@ class Reader:
         self.array = np.frombuffer(self._values, dtype=np.float64)
 
     def read(self) -> np.ndarray:
-        f = self._slave.fmu
-        f.fmi2GetReal(f.component, self._vrs, self._n, self._values)
+        slave = self._slave
+        status = slave._get_real(slave.fmu.component, self._vrs, self._n, self._values)
+        if status > FMI2_WARNING:
+            raise FMICallException(function="fmi2GetReal", status=status)
         return self.array
 
 

@@ -30,7 +30,7 @@ solves the (z, conj z) system in its real form q = [Re z; Im z] (the same
 system; real LAPACK is about 3x faster than complex).  Both paths
 work on the inverse form A^-1 B x = x / s (B = diag(I, M2)), whose dominant
 eigenvalues are the lowest modes: small models with dense LAPACK
-(scipy.linalg.eig of the whole matrix), large ones with ARPACK
+(scipy.linalg.eigvals of the whole matrix), large ones with ARPACK
 (shift-invert about s = 0: A^-1 needs only K2^-1, a sparse LU).  The dense path computes
 eigenvalues only and the shapes of the reported (z, conj z) modes afterwards, by inverse
 iteration on s^2 M + s D + K (the whole eigenvector matrix would cost ~60 % more).

@@ -57,6 +57,7 @@ import scipy.sparse as sp
 import scipy.sparse.linalg as sla
 
 from .assembly import Model, bearing_terms, directional_matrices, warn_outside_tables
+from .bearings import real_form
 from .errors import InputError
 from .synchronous import direction, doubled, forward_fraction
 
@@ -111,9 +112,10 @@ def _mode(s: complex, fraction: float) -> DampedMode:
 
 
 def _real_form(forward: np.ndarray, backward: np.ndarray) -> np.ndarray:
-    """The real matrix of q = [u; v] -> F z + B conj(z) (z = u + jv), as [Re; Im] of the result."""
-    plus, minus = forward + backward, forward - backward
-    return np.block([[plus.real, -minus.imag], [plus.imag, minus.real]])
+    """The real matrix of q = [u; v] -> F z + B conj(z) (z = u + jv), as [Re; Im] of the result: the
+    2 x 2 real block of each entry (:func:`rotorsim.bearings.real_form`) laid out as [[uu, uv], [vu, vv]]."""
+    n = forward.shape[0]
+    return real_form(forward, backward).transpose(2, 0, 3, 1).reshape(2 * n, 2 * n)
 
 
 class _FirstOrder:

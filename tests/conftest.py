@@ -14,3 +14,25 @@ def _at_repository_root():
     os.chdir(ROOT)
     yield
     os.chdir(before)
+
+
+def _tampered_copy(log: Path, copy: Path, entity: str, **values: float) -> Path:
+    """``copy``: the first recording of ``log`` with the static ``values`` of ``entity`` replaced."""
+    import rerun as rr
+    from rerun.chunk import RrdReader
+
+    entry = RrdReader(log).recordings()[0]
+    stream = rr.RecordingStream(application_id=entry.application_id, recording_id=entry.recording_id)
+    stream.save(copy)
+    stream.send_chunks(RrdReader(log).stream(store=entry))
+    stream.log(entity, rr.AnyValues(**values), static=True)
+    stream.flush()
+    stream.disconnect()
+    return copy
+
+
+@pytest.fixture
+def tampered_copy():
+    """A copy of a recording with some static values changed: the negative controls of `rotorsim
+    inspect`, which must then report the copy as different from its own recomputation."""
+    return _tampered_copy

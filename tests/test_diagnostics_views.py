@@ -8,8 +8,6 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-import rerun as rr
-from rerun.chunk import RrdReader
 
 from rotorsim import rrlog
 from rotorsim.cli import main
@@ -83,18 +81,11 @@ def test_inspect_recomputes_the_diagnostics(logged, capsys):
     assert again["amplification_factor"] == pytest.approx(before["amplification_factor"], rel=1e-9)
 
 
-def test_inspect_a_tampered_diagnostics_entry_disagrees(logged, tmp_path, capsys):
+def test_inspect_a_tampered_diagnostics_entry_disagrees(logged, tmp_path, capsys, tampered_copy):
     """Negative control: a copy of the file whose logged forward AF is changed by 1 % no longer agrees
     with inspect's recomputation: exit 1, and the text says so."""
     log, _ = logged
-    entry = RrdReader(log).recordings()[0]
-    copy = tmp_path / "tampered.rrd"
-    stream = rr.RecordingStream(application_id=entry.application_id, recording_id=entry.recording_id)
-    stream.save(copy)
-    stream.send_chunks(RrdReader(log).stream(store=entry))
     af = rrlog.open_recording(log).static("diagnostics/runup/1")["forward_amplification_factor"][0]
-    stream.log("diagnostics/runup/1", rr.AnyValues(forward_amplification_factor=1.01 * af), static=True)
-    stream.flush()
-    stream.disconnect()
+    copy = tampered_copy(log, tmp_path / "tampered.rrd", "diagnostics/runup/1", forward_amplification_factor=1.01 * af)
     assert main(["inspect", str(copy)]) == 1
     assert "DIFFERENT from the log" in capsys.readouterr().out

@@ -6,8 +6,6 @@ import json
 from pathlib import Path
 
 import pytest
-import rerun as rr
-from rerun.chunk import RrdReader
 
 from rotorsim import rrlog
 from rotorsim.cli import main
@@ -90,20 +88,12 @@ def test_inspect_runup_peaks(tmp_path, capsys):
     assert reported["peak_speed"] in again.values()
 
 
-def test_inspect_a_tampered_log_disagrees(verify_run, tmp_path, capsys):
+def test_inspect_a_tampered_log_disagrees(verify_run, tmp_path, capsys, tampered_copy):
     """Negative control: edit the reported run-up peak in a copy of the file (+1 rad/s): inspect's
     recomputation no longer agrees with it, exit 1."""
     _, _, log = verify_run
-    rec = rrlog.open_recording(log)
-    entry = RrdReader(log).recordings()[0]
-    copy = tmp_path / "tampered.rrd"
-    stream = rr.RecordingStream(application_id=entry.application_id, recording_id=entry.recording_id)
-    stream.save(copy)
-    stream.send_chunks(RrdReader(log).stream(store=entry))
-    stream.log("checks/check1", rr.AnyValues(observed_up=rec.static("checks/check1")["observed_up"][0] + 1.0),
-               static=True)
-    stream.flush()
-    stream.disconnect()
+    peak = rrlog.open_recording(log).static("checks/check1")["observed_up"][0]
+    copy = tampered_copy(log, tmp_path / "tampered.rrd", "checks/check1", observed_up=peak + 1.0)
     code, out, _ = _run(capsys, "inspect", str(copy), "--json")
     assert code == 1 and json.loads(out)["agrees"] is False
 

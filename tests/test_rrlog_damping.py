@@ -11,8 +11,6 @@ import json
 
 import numpy as np
 import pytest
-import rerun as rr
-from rerun.chunk import RrdReader
 
 from rotorsim import rrlog
 from rotorsim.cli import main
@@ -81,19 +79,12 @@ def test_inspect_lists_and_refits_the_damping_checks(logged, capsys):
     assert "the same as the run reported" in text
 
 
-def test_inspect_a_tampered_damping_check_disagrees(logged, tmp_path, capsys):
+def test_inspect_a_tampered_damping_check_disagrees(logged, tmp_path, capsys, tampered_copy):
     """Negative control: a copy whose logged observed log decrement of check 1 is changed by 1e-6
     relative no longer agrees with the refit: exit 1, and the text says so."""
     log, _ = logged
-    entry = RrdReader(log).recordings()[0]
-    copy = tmp_path / "tampered.rrd"
-    stream = rr.RecordingStream(application_id=entry.application_id, recording_id=entry.recording_id)
-    stream.save(copy)
-    stream.send_chunks(RrdReader(log).stream(store=entry))
     value = rrlog.open_recording(log).static("damping/check1")["observed_log_dec"][0]
-    stream.log("damping/check1", rr.AnyValues(observed_log_dec=value * (1 + 1e-6)), static=True)
-    stream.flush()
-    stream.disconnect()
+    copy = tampered_copy(log, tmp_path / "tampered.rrd", "damping/check1", observed_log_dec=value * (1 + 1e-6))
     assert main(["inspect", str(copy)]) == 1
     assert "DIFFERENT from the log" in capsys.readouterr().out
 

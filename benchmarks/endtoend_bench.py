@@ -1,4 +1,4 @@
-"""End to end against ROSS 3.1 (issue 14 item 5): responses sampled at every step, and damped modes.
+"""End to end against ROSS 3.1 (issue 14 item 5): responses sampled at every step.
 
 One process, each figure the median of REPEATS runs, Ganguly et al. (2016) Example 2 damped
 (12 elements, Rayleigh damping), an unbalance of 1e-4 kg m at the disc, step H = 1e-5 s,
@@ -12,6 +12,9 @@ STEPS steps from rest:
   the force table and C built before it; ``timeint_bench.ross_run``);
 - the ratio ROSS / rotorsim per step (issue 14: >= 20 for the FMU).
 
+rotorsim is timed first, ROSS after it is imported: importing ROSS slows the Python-level
+loops that run after it in the process (measured: the FMU engine from ~9 to 11-27 us a step).
+
 The damped modes against ROSS's ``run_modal`` are ``benchmarks/modal_bench.py``'s (a bearing rotor).
 
     python benchmarks/endtoend_bench.py
@@ -20,14 +23,13 @@ from __future__ import annotations
 
 import statistics
 import sys
-import time
 from pathlib import Path
 
 import numpy as np
 from threadpoolctl import threadpool_limits
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from campbell_bench import import_ross, machine  # noqa: E402
+from campbell_bench import import_ross, machine, median_time  # noqa: E402
 from timeint_bench import AT, DAMPED, ME, ross_run  # noqa: E402
 
 from rotorsim.assembly import assemble  # noqa: E402
@@ -49,13 +51,8 @@ def profiles() -> dict[str, SpeedProfile]:
 
 
 def median_seconds(run, repeats: int) -> float:
-    run()
-    times = []
-    for _ in range(repeats):
-        start = time.perf_counter()
-        run()
-        times.append(time.perf_counter() - start)
-    return statistics.median(times)
+    """Median wall seconds of ``repeats`` calls after a warm-up (``campbell_bench.median_time``)."""
+    return float(median_time(run, repeats)[0][0])
 
 
 def rotorsim_us(engine, model, profile: SpeedProfile) -> float:
@@ -73,15 +70,21 @@ def ross_us(rs, rotor, damping, profile: SpeedProfile) -> float:
 def main() -> None:
     rotor = load_rotor(DAMPED)
     model = assemble(rotor)
+    # rotorsim is timed before ROSS is imported: measured here, importing ROSS (numba, plotly, CoolProp,
+    # ...) slows every Python-level loop run after it in the process, rotorsim's FMU engine from
+    # ~9 to 11-27 us a step.  ROSS is then timed in the same process.
+    with FMUEngine() as fmu, threadpool_limits(limits=1, user_api="blas"):
+        ours = {name: (rotorsim_us(fmu, model, profile), rotorsim_us(NumpyEngine(), model, profile))
+                for name, profile in profiles().items()}
     rs = import_ross()
     print(f"end to end: {rotor.name}, unbalance {ME} kg m at {AT} m, {STEPS} steps of {H} s, every step "
-          f"returned; median of {REPEATS} (ROSS {ROSS_REPEATS})")
+          f"returned; median of {REPEATS} (ROSS {ROSS_REPEATS}); rotorsim timed before ROSS is imported")
     print(f"machine: {machine('' if isinstance(rs, str) else rs.__version__)}")
     print(f"{'scenario':<16} {'FMU us/step':>12} {'numpy us/step':>14} {'ROSS us/step':>13} {'ROSS/FMU':>9} "
           f"{'ROSS/numpy':>11}")
-    with FMUEngine() as fmu, threadpool_limits(limits=1, user_api="blas"):
+    with threadpool_limits(limits=1, user_api="blas"):
         for name, profile in profiles().items():
-            t_fmu, t_numpy = rotorsim_us(fmu, model, profile), rotorsim_us(NumpyEngine(), model, profile)
+            t_fmu, t_numpy = ours[name]
             t_ross = None if isinstance(rs, str) else ross_us(rs, rotor, rotor.damping, profile)
             ratios = (f"{t_ross:>13.1f} {t_ross / t_fmu:>9.1f} {t_ross / t_numpy:>11.1f}" if t_ross
                       else f"{'-':>13} {'-':>9} {'-':>11}")

@@ -22,9 +22,7 @@ Issue 14 asks the bearing rotor's ``modal`` at 50 speeds to be >= 100x ROSS's ``
 """
 from __future__ import annotations
 
-import statistics
 import sys
-import time
 import warnings
 from dataclasses import replace
 from pathlib import Path
@@ -33,7 +31,7 @@ import numpy as np
 from threadpoolctl import threadpool_limits
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from campbell_bench import import_ross, machine, ross_rotor  # noqa: E402
+from campbell_bench import import_ross, machine, median_time, ross_rotor  # noqa: E402
 
 import rotorsim  # noqa: E402
 from rotorsim.model import BearingTable, Rotor, Support  # noqa: E402
@@ -48,13 +46,8 @@ BEARINGS = {
 
 
 def median_s(run, repeats: int) -> float:
-    run()
-    times = []
-    for _ in range(repeats):
-        start = time.perf_counter()
-        run()
-        times.append(time.perf_counter() - start)
-    return statistics.median(times)
+    """Median wall seconds of ``repeats`` calls after a warm-up (``campbell_bench.median_time``)."""
+    return float(median_time(run, repeats)[0][0])
 
 
 def ross_modal(rs, rotor: Rotor):

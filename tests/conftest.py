@@ -36,3 +36,19 @@ def tampered_copy():
     """A copy of a recording with some static values changed: the negative controls of `rotorsim
     inspect`, which must then report the copy as different from its own recomputation."""
     return _tampered_copy
+
+
+@pytest.fixture
+def campaign_refused(capsys):
+    """``check(path, out, message)``: `rotorsim campaign path -o out --workers 1` refuses before any
+    work: one stderr line naming the campaign file and holding ``message``, no traceback, exit 2,
+    no results file written."""
+    from rotorsim.cli import main
+
+    def check(path: Path, out: Path, message: str) -> None:
+        code = main(["campaign", str(path), "-o", str(out), "--workers", "1"])
+        _, err = capsys.readouterr()
+        assert code == 2 and err.count("\n") == 1 and "Traceback" not in err
+        assert err.startswith(f"rotorsim: error: {path}: ") and message in err, err
+        assert not out.exists()
+    return check

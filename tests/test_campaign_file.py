@@ -67,16 +67,11 @@ def write(tmp_path, campaign: str, rotor: str = ROTOR):
     ('keys = ["section.2.diameter"]\nvalues = { logspace = [1.0, 2.0] }', "logspace takes [a, b, n]"),
     ('keys = ["scheme"]\nvalues = ["lumped3"]', "scheme values must be among"),
 ])
-def test_bad_keys_and_values_are_one_line_before_any_work(tmp_path, capsys, vary, message):
+def test_bad_keys_and_values_are_one_line_before_any_work(tmp_path, campaign_refused, vary, message):
     """Issue 15 item 1: a bad key or value is one stderr line naming the campaign file, the item and
     the closest valid name; exit 2; no results file written."""
     path = write(tmp_path, f'rotor = "rotor.toml"\n[[vary]]\n{vary}\n')
-    out = tmp_path / "r.parquet"
-    code = main(["campaign", str(path), "-o", str(out), "--workers", "1"])
-    _, err = capsys.readouterr()
-    assert code == 2 and err.count("\n") == 1 and "Traceback" not in err
-    assert err.startswith(f"rotorsim: error: {path}: ") and message in err, err
-    assert not out.exists()
+    campaign_refused(path, tmp_path / "r.parquet", message)
 
 
 def test_grid_is_the_product_of_the_entries_with_numpys_definitions(tmp_path):

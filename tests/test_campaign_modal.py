@@ -126,17 +126,12 @@ TABLED = ROTOR.replace("kxx = 2e6\n", "speed = [0.0, 500.0]\nkxx = [2e6, 3e6]\n"
     ("support.1.k", ROTOR, "support 1: key 'support.1.k': the support is bearing; k applies to spring supports"),
     ("support.1.kxz", ROTOR, "support 1: unknown key 'kxz' (did you mean"),
 ])
-def test_bad_bearing_keys_are_one_line_naming_the_key(tmp_path, capsys, key, rotor, message):
+def test_bad_bearing_keys_are_one_line_naming_the_key(tmp_path, campaign_refused, key, rotor, message):
     """A bearing key that cannot vary is refused before any work: one stderr line naming the campaign
     file, the support and the key; exit 2; nothing written."""
     path = write(tmp_path, f'analysis = "modal"\nspeeds = [0.0]\n[[vary]]\nkeys = ["{key}"]\nvalues = [1e6]\n',
                  rotor)
-    out = tmp_path / "r.parquet"
-    code = main(["campaign", str(path), "-o", str(out), "--workers", "1"])
-    _, err = capsys.readouterr()
-    assert code == 2 and err.count("\n") == 1 and "Traceback" not in err
-    assert err.startswith(f"rotorsim: error: {path}: ") and message in err, err
-    assert not out.exists()
+    campaign_refused(path, tmp_path / "r.parquet", message)
 
 
 @pytest.mark.parametrize("speeds", ["[]", "[-1.0]", '"fast"'])

@@ -104,11 +104,16 @@ def _snapped(s: np.ndarray) -> np.ndarray:
     return np.where(finite & (np.abs(s.real) <= bound), 1j * s.imag, s)
 
 
-def _mode(s: complex, fraction: float) -> DampedMode:
+def log_decrement(s: complex) -> float:
+    """The log decrement of a root s: 2 pi zeta / sqrt(1 - zeta^2) with zeta = -Re s / |s|
+    (= -2 pi Re s / |Im s|)."""
     zeta = -s.real / abs(s)
-    log_dec = 2 * np.pi * zeta / np.sqrt(1 - zeta**2)
-    return DampedMode(complex(s), float(abs(s.imag)), float(zeta), float(log_dec), float(fraction), direction(fraction),
-                      bool(s.real <= 0))
+    return float(2 * np.pi * zeta / np.sqrt(1 - zeta**2))
+
+
+def _mode(s: complex, fraction: float) -> DampedMode:
+    return DampedMode(complex(s), float(abs(s.imag)), float(-s.real / abs(s)), log_decrement(s), float(fraction),
+                      direction(fraction), bool(s.real <= 0))
 
 
 def _real_form(forward: np.ndarray, backward: np.ndarray) -> np.ndarray:

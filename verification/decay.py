@@ -25,6 +25,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from rotorsim.errors import VerificationError
+from rotorsim.modal import log_decrement
 
 
 def modal_coordinate(z: np.ndarray, z0: np.ndarray) -> np.ndarray:
@@ -50,8 +51,9 @@ def fit_root(q: np.ndarray, interval: float) -> complex:
 
 
 def frequency_and_log_dec(s: complex) -> tuple[float, float]:
-    """(|Im s|, -2 pi Re s / |Im s|) of a root s."""
-    return float(abs(s.imag)), float(-2 * np.pi * s.real / abs(s.imag))
+    """(|Im s|, log decrement) of a root s, the log decrement as the damped modes report it
+    (:func:`rotorsim.modal.log_decrement`)."""
+    return float(abs(s.imag)), log_decrement(s)
 
 
 @dataclass(frozen=True, eq=False)

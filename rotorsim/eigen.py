@@ -319,8 +319,11 @@ class RatioSolver:
         norms = np.linalg.norm(self._lm), np.linalg.norm(self._lg)
         for start in range(0, len(ratios), chunk):
             n = ratios[start:start + chunk, None, None]
-            # Largest lambda first = ascending whirl speed; the non-positive ones come last.
-            lam = np.linalg.eigvalsh(self._lm - n * self._lg)[:, :-modes - 1:-1]
+            # L^T (M - nG) L built in one array (the broadcast expression's two temporaries cost as
+            # much as 20 of these eigenproblems); largest lambda first = ascending whirl speed.
+            pencil = np.multiply(n, self._lg)
+            np.subtract(self._lm, pencil, out=pencil)
+            lam = np.linalg.eigvalsh(pencil)[:, :-modes - 1:-1]
             keep = self._positive(lam, norms[0] + np.abs(n[:, :, 0]) * norms[1])
             out[start:start + chunk] = 1 / np.sqrt(np.where(keep, lam, np.nan))
         return out

@@ -5,8 +5,9 @@ Prints one table, each time the median of REPEATS runs in this process:
 - rotorsim by ratio, each mass scheme: ``campbell(model, 4, points=50)`` on an assembled model
   (50 ratios per direction: 4 forward + 4 backward branches of 50 points), in the default BLAS
   environment; then the consistent scheme with the matrices built inside the timing
-  (``campbell(assemble(rotor), ...)``) and with BLAS held to one thread (threadpoolctl), the
-  issue-14 check that the default environment is never more than 10 % slower;
+  (``campbell(assemble(rotor), ...)``), and the issue-14 check that the default environment is
+  never more than 10 % slower than BLAS held to one thread (threadpoolctl), from interleaved
+  pairs (:func:`thread_ratio`);
 - rotorsim by speed: ``campbell_by_speed`` at 50 spin speeds (4 forward + 4 backward each);
 - dense real state space, the classic method, written here: the real 8 x 8 Nelson-McVaugh
   element (4 DOF per node: u_x, u_y, theta_x, theta_y), M q'' + Omega G q' + K q = 0 with G
@@ -67,6 +68,29 @@ def machine(ross_version: str = "") -> str:
 def one_thread():
     """BLAS held to one thread for a block (threadpoolctl; restored after)."""
     return threadpool_limits(limits=1, user_api="blas")
+
+
+def thread_ratio(run, repeats: int = REPEATS) -> tuple[float, float, float]:
+    """(median wall s in the default BLAS environment, median wall s with one thread, median of the pairs'
+    ratios default / one thread) of ``repeats`` interleaved pairs after one untimed warm-up of each.
+
+    Issue 14 asks the default to be at most 10 % slower.  The two settings alternate (their order
+    swapped every pair) so that the machine's drift between blocks of runs, up to +-30 % on a
+    shared 2-core machine, falls on both alike instead of on the ratio.
+    """
+    def timed(limited: bool) -> float:
+        with one_thread() if limited else contextlib.nullcontext():
+            start = time.perf_counter()
+            run()
+            return time.perf_counter() - start
+    timed(False), timed(True)
+    pairs = []
+    for i in range(repeats):
+        order = (False, True) if i % 2 == 0 else (True, False)
+        got = dict(zip(order, (timed(limited) for limited in order), strict=True))
+        pairs.append((got[False], got[True]))
+    default, one = zip(*pairs, strict=True)
+    return statistics.median(default), statistics.median(one), statistics.median(d / o for d, o in pairs)
 
 
 def median_time(run, repeats: int = REPEATS):
@@ -240,13 +264,10 @@ def main() -> None:
         model = assemble(rotor, scheme)
         t, _ = median_time(lambda m=model: campbell(m, MODES, points=POINTS))
         rows.append((f"rotorsim campbell(model), {scheme}", model.n_dof, t))
-    t_model = rows[0][2]
     t, _ = median_time(lambda: campbell(assemble(rotor), MODES, points=POINTS))
     rows.append(("rotorsim campbell(assemble(rotor)), consistent", assemble(rotor).n_dof, t))
     consistent = assemble(rotor)
-    with one_thread():
-        t_one, _ = median_time(lambda: campbell(consistent, MODES, points=POINTS))
-    rows.append(("rotorsim campbell(model), one BLAS thread", assemble(rotor).n_dof, t_one))
+    threads = thread_ratio(lambda: campbell(consistent, MODES, points=POINTS))
     speeds = np.linspace(0.0, campbell(assemble(rotor), MODES, points=POINTS).max_speed, POINTS)
     t, by_speed = median_time(lambda: campbell_by_speed(assemble(rotor), speeds, MODES))
     rows.append(("rotorsim by speed, consistent", assemble(rotor).n_dof, t))
@@ -280,8 +301,8 @@ def main() -> None:
               f"{vs_real[1]} {vs_ross[1]}")
     print()
     print("size: complex DOF (rotorsim), state-space dimension (real baseline, ROSS); x vs ROSS: ROSS run_campbell")
-    print(f"default BLAS environment / one thread, campbell(model): {t_model[0] / t_one[0]:.2f} wall "
-          f"(issue 14: <= 1.10)")
+    print(f"default BLAS environment / one thread, campbell(model), {REPEATS} interleaved pairs: median ratio "
+          f"{threads[2]:.2f} ({1e3 * threads[0]:.2f} / {1e3 * threads[1]:.2f} ms; issue 14: <= 1.10)")
     print(f"real baseline vs rotorsim by speed: max relative difference {diff_f:.1e} forward, "
           f"{diff_b:.1e} backward")
     print(ross_note)

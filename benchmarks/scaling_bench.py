@@ -6,9 +6,9 @@ Example 2's geometry (600 mm pinned-pinned 15 mm shaft, disc at 200 mm) meshed w
 timing:
 
 - ``speeds``: ``RatioSolver(assemble(rotor)).speeds(ratios, 10)`` (the reduced basis on the
-  sparse path, every speed residual-checked), in the default BLAS environment and with BLAS
-  held to one thread (threadpoolctl) around the whole call: issue 14 asks the default to be
-  at most 10 % slower;
+  sparse path, every speed residual-checked), in the default BLAS environment; and the median
+  ratio of THREAD_PAIRS interleaved pairs default / BLAS held to one thread (threadpoolctl)
+  around the whole call (``campbell_bench.thread_ratio``): issue 14 asks at most 1.10;
 - ``shapes``: ``whirl_speeds`` (speeds and the 10 mode shapes of every ratio);
 - ``direct``: the per-ratio ARPACK solve the reduced basis replaces (``RatioSolver.solve`` at
   every ratio), for the meshes up to DIRECT_UP_TO elements, and the largest relative
@@ -32,18 +32,17 @@ import time
 from pathlib import Path
 
 import numpy as np
-from threadpoolctl import threadpool_limits
 
 from rotorsim.assembly import assemble
 from rotorsim.eigen import RatioSolver, whirl_speeds
 from rotorsim.model import Disc, Material, Rotor, Section, Support
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from campbell_bench import machine  # noqa: E402
+from campbell_bench import machine, thread_ratio  # noqa: E402
 
 ELEMENTS = (100, 1_000, 2_000, 5_000, 10_000)
 DIRECT_UP_TO = 2_000
-MODES, REPEATS, PROCESS_REPEATS = 10, 3, 5
+MODES, REPEATS, PROCESS_REPEATS, THREAD_PAIRS = 10, 3, 5, 5
 RATIOS = np.linspace(-5.0, 5.0, 100)
 ROOT = Path(__file__).resolve().parents[1]
 WHOLE = f"""
@@ -86,13 +85,6 @@ def direct(rotor: Rotor) -> np.ndarray:
     return np.array([solver.solve(n, MODES).speeds for n in RATIOS])
 
 
-def one_thread(run):
-    def limited():
-        with threadpool_limits(limits=1, user_api="blas"):
-            return run()
-    return limited
-
-
 def whole_process() -> tuple[float, float]:
     """Median wall and CPU seconds of a fresh interpreter running the largest sweep."""
     env = {**os.environ, "PYTHONPATH": str(ROOT)}
@@ -111,14 +103,14 @@ def main() -> None:
     print(f"whirl speeds: {MODES} modes x {len(RATIOS)} ratios in [{RATIOS[0]:g}, {RATIOS[-1]:g}], "
           f"Example 2 geometry, consistent; median of {REPEATS} runs")
     print(f"machine: {machine()}")
-    print(f"{'elements':>9} {'DOF':>7} {'speeds s':>9} {'1 thread s':>10} {'default/1':>9} {'shapes s':>9} "
+    print(f"{'elements':>9} {'DOF':>7} {'speeds s':>9} {'1 thread s':>10} {'default/1 (pairs)':>17} {'shapes s':>9} "
           f"{'direct s':>9} {'direct/speeds':>13} {'max rel diff':>12}")
     for elements in ELEMENTS:
         rotor = example2_geometry(elements)
         t, got = median_seconds(lambda r=rotor: speeds(r))
-        t_one, _ = median_seconds(one_thread(lambda r=rotor: speeds(r)))
+        _, t_one, ratio = thread_ratio(lambda r=rotor: speeds(r), THREAD_PAIRS)
         t_shapes, _ = median_seconds(lambda r=rotor: whirl_speeds(assemble(r), RATIOS, MODES), 1)
-        row = f"{elements:>9} {2 * elements:>7} {t:>9.3f} {t_one:>10.3f} {t / t_one:>9.2f} {t_shapes:>9.3f}"
+        row = f"{elements:>9} {2 * elements:>7} {t:>9.3f} {t_one:>10.3f} {ratio:>17.2f} {t_shapes:>9.3f}"
         if elements <= DIRECT_UP_TO:
             t_direct, ref = median_seconds(lambda r=rotor: direct(r), 1)
             row += f" {t_direct:>9.3f} {t_direct / t:>13.1f} {np.max(np.abs(got / ref - 1)):>12.1e}"

@@ -55,7 +55,7 @@ class CLibrary:
 ROTOR_FMU = CLibrary(
     "rotor_fmu", "fmu/c",
     ("fmi2_frame.c", "fmi2_api.c", "fmi2_states.c", "model.c", "model_variables.c", "model_step.c",
-     "model_ports.c", "model_bearings.c", "band.c", "resource.c", "resource_bearings.c"),
+     "model_buffer.c", "model_ports.c", "model_bearings.c", "band.c", "resource.c", "resource_bearings.c"),
     ("internal.h", "fmi2_frame.h", "model.h", "model_private.h", "band.h", "resource.h", "fmi2Functions.h",
      "fmi2FunctionTypes.h", "fmi2TypesPlatform.h"))
 

@@ -53,7 +53,7 @@ def corrupted_resources(good: bytes, seed: int = 0) -> dict[str, tuple[bytes | N
         "truncated": (good[:-17], "bytes"),
         "longer": (good + b"\0" * 8, "bytes"),
         "bad magic": (b"ROTORFMX" + good[8:], "bad magic"),
-        "version 1": (_patched(good, 8, "<I", 1), "Expected format version 3 but was 1"),
+        "version 1": (_patched(good, 8, "<I", 1), "Expected format version 4 but was 1"),
         "port count": (_patched(good, 180, "<I", 2 ** 31), "inconsistent sizes"),
         "header size": (_patched(good, 12, "<I", 200), "Expected header_bytes = 184"),
         "sizes": (_patched(good, 24, "<I", 2 ** 31), "inconsistent sizes"),

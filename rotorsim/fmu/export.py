@@ -34,9 +34,16 @@ from ..simulation import default_nodes, observed_nodes
 from . import model_description, resource
 from .errors import FMUBuildError, FMUInputError
 from .parameters import FMUParameters, default_internal_step
-from .variables import port_variables, variables
+from .variables import buffer_row_width, buffer_variables, port_variables, variables
 
 C_DIR = ROTOR_FMU.source_dir
+#: Samples of the output buffer of the FMUs :class:`~rotorsim.fmu.master.FMUEngine` builds: a block of B
+#: samples costs one fmi2DoStep and one fmi2GetReal (~3 us each with the Python around them, measured on
+#: Example 2), so at B = 64 the calls add ~0.1 us a sample to the ~1.7 us internal step; B = 256 would
+#: save < 0.1 us more and quadruple the modelDescription's buffer variables.
+DEFAULT_BUFFER = 64
+#: At most this many buffered values (each a ScalarVariable of modelDescription.xml) in an engine's FMU.
+BUFFER_VALUES = 2048
 SOURCES = ROTOR_FMU.sources
 HEADERS = ROTOR_FMU.headers
 
@@ -65,6 +72,12 @@ def model_identifier(path: Path) -> str:
     return ident if not ident[0].isdigit() else "_" + ident
 
 
+def default_buffer(n_observed: int) -> int:
+    """The engine's buffer for ``n_observed`` nodes: DEFAULT_BUFFER samples, fewer when that would exceed
+    BUFFER_VALUES values (a snapshot FMU observes every node), at least 1."""
+    return max(1, min(DEFAULT_BUFFER, BUFFER_VALUES // buffer_row_width(n_observed)))
+
+
 def _labels(model: Model, nodes, excitations) -> list[str]:
     rotor = model.rotor
     discs = {rotor.node_at(d.at) for d in rotor.discs}
@@ -80,7 +93,7 @@ def _package_version() -> str:
 
 
 def build_fmu(model: Model, path, excitations, observe=None, internal_step: float | None = None,
-              binary: bytes | None = None, ports=()) -> Path:
+              binary: bytes | None = None, ports=(), buffer: int = 0) -> Path:
     """Write the FMU of ``model`` to ``path`` (atomically) and return the path.
 
     Parameters
@@ -90,6 +103,9 @@ def build_fmu(model: Model, path, excitations, observe=None, internal_step: floa
     internal_step : the default internal step (s); by default ``default_internal_step(model)``.
     binary : the FMU's shared library (default: :func:`library`, the one built at install time).
     ports : nodes with a port each (inputs port<k>_fx/fy, outputs port<k>_x/y/vx/vy; not pinned ones).
+    buffer : samples of the output buffer (``c/model_buffer.c``: with the parameter ``sample_every`` > 0 one
+        fmi2DoStep returns up to ``buffer`` samples); 0 (default): none, the FMU's variables as without it.
+        :class:`~rotorsim.fmu.master.FMUEngine` uses ``default_buffer(observed nodes)``.
     """
     path = Path(path)
     step = default_internal_step(model) if internal_step is None else internal_step
@@ -98,11 +114,16 @@ def build_fmu(model: Model, path, excitations, observe=None, internal_step: floa
     ports = [int(i) for i in ports]
     if any(not 0 <= i < model.rotor.n_nodes or model.z_dof(i) is None for i in ports) or len(set(ports)) < len(ports):
         raise FMUInputError(f"ports: nodes must differ, be in [0, {model.rotor.n_nodes}) and not pinned, got {ports}")
-    data, guid = resource.pack(model, params, nodes, ports)
+    if isinstance(buffer, bool) or not isinstance(buffer, int) or buffer < 0:
+        raise FMUInputError(f"buffer: expected an integer >= 0 (samples), got {buffer!r}")
+    if buffer * buffer_row_width(len(nodes)) > resource.MAX_BUFFER_VALUES:
+        raise FMUInputError(f"buffer = {buffer} samples of {buffer_row_width(len(nodes))} values exceeds the "
+                            f"{resource.MAX_BUFFER_VALUES} values an FMU's buffer may hold")
+    data, guid = resource.pack(model, params, nodes, ports, buffer)
     ident = model_identifier(path)
     free = [i for i in range(model.rotor.n_nodes) if model.z_dof(i) is not None]
     table = variables(nodes, model.node_positions[nodes], _labels(model, nodes, excitations), free)
-    table += port_variables(ports, model.node_positions[ports])
+    table += port_variables(ports, model.node_positions[ports]) + buffer_variables(nodes.tolist(), buffer)
     xml = model_description.render(
         table, params, guid=guid, model_name=model.rotor.name, identifier=ident, sources=list(SOURCES),
         version=_package_version(),

@@ -12,6 +12,9 @@ profile's within every step, and the FMU recomputes its acceleration where
 the slope changes.  The FMU takes ceil(L / dt) equal internal steps of its
 Newmark scheme per communication step of length L, as the numpy engine does:
 the runs are step for step the same (times, speeds, slopes, angles, scheme).
+With the FMU's output buffer one fmi2DoStep spans up to B samples and stops at
+each inside (``c/model_buffer.c``), the same internal steps as one
+communication step a sample; one fmi2GetReal reads the block (:func:`blocks`).
 
 The FMU carries one force of each kind (unbalance, backward, ratio force).
 
@@ -41,10 +44,10 @@ from ..profiles import SpeedProfile
 from ..simulation import Progress, RunRequest, RunupResult, progress_stride, result_of
 from . import variables as v
 from .errors import FMUInputError
-from .export import build_fmu, library
+from .export import build_fmu, default_buffer, library
 from .parameters import FMUParameters
 from .resource import model_bands, node_dof_map, unpack
-from .slave import RotorSlave, observed_nodes, output_vrs_of, unzipped_resource
+from .slave import RotorSlave, buffer_vrs_of, observed_nodes, output_vrs_of, unzipped_resource
 
 
 def check_fmu(fmu_path, model: Model, description, nodes) -> None:
@@ -61,8 +64,37 @@ def check_fmu(fmu_path, model: Model, description, nodes) -> None:
                             f"(it observes {observed_nodes(description)})")
 
 
+def blocks(is_sample: np.ndarray, slope: np.ndarray, rows: int, ends=()) -> list[tuple[int, int]]:
+    """The communication steps (a, b) of a run over communication points 0 .. S, each from point a to b.
+
+    A step holds at most ``rows`` samples (points a+1 .. b, all samples); one that ends at a point
+    that is no sample (a breakpoint off the sample grid) goes there alone from the point before it,
+    so the FMU's internal steps are those of single steps (``c/model_buffer.c``); steps also end where
+    the slope changes (the master sets it there) and at ``ends`` (snapshots, progress reports).
+
+    >>> blocks(np.array([1, 1, 1, 0, 1, 1, 1, 1], bool), np.r_[np.zeros(3), np.ones(4)], 2)
+    [(0, 2), (2, 3), (3, 5), (5, 7)]
+    """
+    steps = len(is_sample) - 1
+    off_grid = np.flatnonzero(~is_sample[1:]) + 1
+    changes = np.flatnonzero(slope[1:] != slope[:-1]) + 1
+    forced = np.union1d(np.concatenate([off_grid - 1, off_grid, changes, np.asarray(list(ends), dtype=int)]),
+                        [steps])
+    out, a = [], 0
+    for end in forced[forced > 0].tolist():
+        while a < end:
+            b = min(end, a + rows)
+            out.append((a, b))
+            a = b
+    return out
+
+
 def run_on(slave: RotorSlave, request: RunRequest, progress: Progress | None = None) -> RunupResult:
-    """Run ``request`` on an instantiated FMU of its model (reset first, so a slave serves many runs)."""
+    """Run ``request`` on an instantiated FMU of its model (reset first, so a slave serves many runs).
+
+    With an output buffer (``slave.buffer`` > 0) one fmi2DoStep and one fmi2GetReal carry up to
+    ``slave.buffer`` samples (:func:`blocks`); without one, every sample is a step and a read.
+    """
     if request.initial is not None:
         raise FMUInputError("the FMU starts at rest: a request with an initial state runs on the numpy engine",
                             "initial")
@@ -75,34 +107,47 @@ def run_on(slave: RotorSlave, request: RunRequest, progress: Progress | None = N
     slope = profile.accel((t[:-1] + t[1:]) / 2)
     n_nodes = request.model.rotor.n_nodes
     read = slave.reader([v.ANGLE] + output_vrs_of(slave.description, request.nodes))
-    raw = np.zeros((len(samples), len(read.array)))   # angle, x, y per node: one row per sample
+    width = len(read.array)
+    raw = np.zeros((len(samples), width))   # angle, x, y per node: one row per sample
     shape_read = slave.reader(output_vrs_of(slave.description, range(n_nodes))) if request.snapshots else None
     snap_at = request.snapshot_samples()
     shapes_t, shapes = [], []
     steps = len(t) - 1
     every = progress_stride(steps)
+    rows = slave.buffer
+    block = slave.reader(buffer_vrs_of(slave.description, request.nodes, rows)) if rows else None
+    sample_point = np.flatnonzero(is_sample)
+    ends = [int(sample_point[n]) for n in snap_at] + (list(range(every, steps + 1, every)) if progress else [])
     # Python floats and bools in the loop: numpy scalars cost more per step than the FMU's internal step.
     times, speeds, slopes, sampled = t.tolist(), speed.tolist(), slope.tolist(), is_sample.tolist()
+    integers = params.integer_values() | ({v.SAMPLE_EVERY: request.sample_every} if rows else {})
     slave.reset()
-    slave.set_parameters(params.real_values(), params.integer_values())
+    slave.set_parameters(params.real_values(), integers)
     slave.initialize(0.0, times[-1], speeds[0], slopes[0])
-    n = 0
+
+    def snapshot(time: float) -> None:
+        assert shape_read is not None
+        out = shape_read.read()
+        shapes_t.append(time)
+        shapes.append(out[0::2] + 1j * out[1::2])
+
     with slave.checked():
-        for k in range(steps + 1):
-            if k:
-                if k > 1 and slopes[k - 1] != slopes[k - 2]:   # the FMU recomputes its acceleration then
-                    slave.set_speed(speeds[k - 1], slopes[k - 1])
-                slave.step(times[k - 1], times[k] - times[k - 1])
-                if progress is not None and k % every == 0:
-                    progress(k, steps)
-            if not sampled[k]:
-                continue
-            raw[n] = read.read()
-            if shape_read is not None and n in snap_at:
-                out = shape_read.read()
-                shapes_t.append(times[k])
-                shapes.append(out[0::2] + 1j * out[1::2])
-            n += 1
+        raw[0] = read.read()
+        if shape_read is not None and 0 in snap_at:
+            snapshot(times[0])
+        n = 1
+        for a, b in blocks(is_sample, slope, max(rows, 1), ends):
+            if a and slopes[a] != slopes[a - 1]:   # the FMU recomputes its acceleration then
+                slave.set_speed(speeds[a], slopes[a])
+            slave.step(times[a], times[b] - times[a])
+            if sampled[b]:
+                k = b - a
+                raw[n:n + k] = block.read_rows(k, width) if block is not None else read.read()
+                n += k
+                if shape_read is not None and n - 1 in snap_at:
+                    snapshot(times[b])
+            if progress is not None and b % every == 0:
+                progress(b, steps)
         slave.fmu.terminate()
     angle, zrec = raw[:, 0], raw[:, 1::2] + 1j * raw[:, 2::2]
     return result_of(request, samples, profile.speed(samples), angle, zrec, shapes_t, shapes)
@@ -114,10 +159,14 @@ class FMUEngine:
 
     It keeps one extracted, instantiated FMU per (model, nodes read) and sets the
     run's excitations, damping and internal step as parameters for each run;
-    :meth:`close` (or leaving it as a context manager) frees them.
+    :meth:`close` (or leaving it as a context manager) frees them.  Its FMUs have an
+    output buffer of ``buffer`` samples (default: ``export.default_buffer`` of the nodes
+    read, 64 for up to 15 nodes); ``buffer=0``: none, one fmi2DoStep and one
+    fmi2GetReal a sample.
     """
 
-    def __init__(self) -> None:
+    def __init__(self, buffer: int | None = None) -> None:
+        self.buffer = buffer
         self.binary: bytes | None = None
         self._slaves: dict[tuple[Model, tuple[int, ...]], RotorSlave] = {}
         self._tmp = tempfile.TemporaryDirectory(prefix="rotorsim-engine-")
@@ -131,8 +180,9 @@ class FMUEngine:
             if self.binary is None:
                 self.binary = library()
             path = Path(self._tmp.name) / f"rotor{len(self._slaves)}.fmu"
+            buffer = default_buffer(len(key[1])) if self.buffer is None else self.buffer
             build_fmu(request.model, path, request.excitations, observe=key[1], internal_step=request.dt,
-                      binary=self.binary)
+                      binary=self.binary, buffer=buffer)
             self._slaves[key] = RotorSlave(path)
         return self._slaves[key]
 

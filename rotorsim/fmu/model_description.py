@@ -93,7 +93,7 @@ def _variables(parent: ET.Element, variables: list[Variable], params: FMUParamet
         if var.causality == "input":
             body["start"] = "0.0"
         elif var.causality == "parameter":
-            value = values[var.name]
+            value = values[var.name] if var.start is None else var.start
             body["start"] = str(int(value)) if var.type == "Integer" else _real(value)
         ET.SubElement(sv, var.type, body)
 

@@ -1,10 +1,10 @@
 """The binary resource that carries a rotor from numpy to the FMU's C code.
 
-``resources/rotor.bin``, format version 3, little-endian throughout::
+``resources/rotor.bin``, format version 4, little-endian throughout::
 
     offset  bytes  type          field
     0       8      char[8]       magic b"ROTORFMU"
-    8       4      uint32        version = 3 (2 had no bearings, 1 no ports)
+    8       4      uint32        version = 4 (3 had no buffer, 2 no bearings, 1 no ports)
     12      4      uint32        header_bytes = 184
     16      8      uint64        file_bytes: the whole file, CRC included
     24      4      uint32        n_dof: free DOF (the matrices' size)
@@ -21,6 +21,8 @@
                    int32[n_nodes] node_dof: free-DOF index of each node's z, -1 pinned
                    int32[n_obs]   observed: the node of each output group
                    int32[n_ports] ports: the node of each port (none pinned; c/model_ports.c)
+                   uint32         buffer: samples of the output buffer, 0: none (c/model_buffer.c);
+                                 buffer (1 + 2 n_obs) <= 2^24
                    uint32         n_bearings: the model's bearings (c/model_bearings.c)
                    n_bearings times:
                      int32        dof: the free z DOF of the bearing
@@ -76,7 +78,9 @@ from .errors import ResourceError
 from .parameters import FMUParameters
 
 MAGIC = b"ROTORFMU"
-VERSION = 3
+VERSION = 4
+#: The most values (1 + 2 n_obs per sample) an output buffer may hold (c/resource.h).
+MAX_BUFFER_VALUES = 2 ** 24
 HEADER = struct.Struct("<8sIIQIIII48s10d4i")
 REAL_FIELDS = ("internal_step", "damping_alpha", "damping_beta", "unbalance_me", "unbalance_phase",
                "backward_amplitude", "backward_phase", "ratio_amplitude", "ratio_n", "ratio_phase")
@@ -115,11 +119,11 @@ def node_dof_map(model: Model) -> np.ndarray:
     return np.array([-1 if (d := model.z_dof(i)) is None else d for i in range(model.rotor.n_nodes)], dtype="<i4")
 
 
-def _body(model: Model, observe, ports) -> bytes:
+def _body(model: Model, observe, ports, buffer: int) -> bytes:
     bands = model_bands(model)
     mats = b"".join(np.ascontiguousarray(bands[name], dtype="<f8").tobytes() for name in MATRICES)
     nodes = np.asarray(observe, dtype="<i4").tobytes() + np.asarray(ports, dtype="<i4").tobytes()
-    return mats + node_dof_map(model).tobytes() + nodes + bearing_section(model)
+    return mats + node_dof_map(model).tobytes() + nodes + struct.pack("<I", buffer) + bearing_section(model)
 
 
 def bearing_section(model: Model) -> bytes:
@@ -167,13 +171,16 @@ def _header(model: Model, params: FMUParameters, n_obs: int, n_ports: int, guid:
                        guid, *reals, *ints)
 
 
-def pack(model: Model, params: FMUParameters, observe, ports=()) -> tuple[bytes, str]:
-    """The resource file of ``model`` with default parameters ``params``, observed nodes ``observe``
-    and port nodes ``ports`` (none pinned), and the GUID it holds."""
+def pack(model: Model, params: FMUParameters, observe, ports=(), buffer: int = 0) -> tuple[bytes, str]:
+    """The resource file of ``model`` with default parameters ``params``, observed nodes ``observe``,
+    port nodes ``ports`` (none pinned) and an output buffer of ``buffer`` samples, and the GUID it holds."""
     observe, ports = observed_nodes(model, observe).tolist(), [int(i) for i in ports]
     if any(not 0 <= i < model.rotor.n_nodes for i in ports) or any(model.z_dof(i) is None for i in ports):
         raise ResourceError(f"ports must sit on free nodes in [0, {model.rotor.n_nodes}), got {ports}")
-    body = _body(model, observe, ports)
+    if not 0 <= buffer * (1 + 2 * len(observe)) <= MAX_BUFFER_VALUES:
+        raise ResourceError(f"buffer: expected 0 <= buffer (1 + 2 observed nodes) <= {MAX_BUFFER_VALUES}, got "
+                            f"buffer = {buffer} with {len(observe)} observed nodes")
+    body = _body(model, observe, ports, int(buffer))
     size = HEADER.size + len(body) + 4
     blank = _header(model, params, len(observe), len(ports), b"", size) + body
     guid = "{" + str(uuid.UUID(bytes=hashlib.sha256(blank).digest()[:16])) + "}"
@@ -195,6 +202,7 @@ class Resource:
     bands: dict
     defaults: dict
     bearings: tuple = ()    # (dof, speed, pieces (8, max(points - 1, 1), 4)) of each bearing
+    buffer: int = 0         # samples of the output buffer (0: none)
 
 
 def unpack(data: bytes) -> Resource:
@@ -210,7 +218,7 @@ def unpack(data: bytes) -> Resource:
                             f"but was version {version} with {header_bytes}")
     width = 2 * kd + 1
     n_ports = fields[22]
-    fixed = HEADER.size + 4 * 8 * n_dof * width + 4 * (n_nodes + n_obs + n_ports)
+    fixed = HEADER.size + 4 * 8 * n_dof * width + 4 * (n_nodes + n_obs + n_ports + 1)
     bearings, expected = _bearings_of(data[:-4], fixed)
     expected += 4
     if file_bytes != expected or len(data) != expected:
@@ -226,5 +234,6 @@ def unpack(data: bytes) -> Resource:
     observed = np.frombuffer(data, "<i4", n_obs, at + 4 * n_nodes).copy()
     ports = np.frombuffer(data, "<i4", n_ports, at + 4 * (n_nodes + n_obs)).copy()
     defaults = dict(zip(REAL_FIELDS, fields[9:19], strict=True)) | dict(zip(INTEGER_FIELDS, fields[19:22], strict=True))
+    (buffer,) = struct.unpack_from("<I", data, fixed - 4)
     return Resource(guid.rstrip(b"\0").decode("ascii"), n_dof, kd, n_nodes, observed, ports, node_dof, bands,
-                    defaults, bearings)
+                    defaults, bearings, buffer)

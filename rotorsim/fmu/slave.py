@@ -3,10 +3,11 @@
 Each failing call raises :class:`~rotorsim.fmu.errors.FMUCallError` naming the
 function and carrying what the FMU logged.  The hot calls (set the speed and
 its slope, step, read the outputs) use preallocated ctypes arrays, and the two
-called once per sample (fmi2DoStep, fmi2GetReal) go to the library directly
-through prototypes of their own, status checked here: fmpy's wrapper of each
-call (its optional call logger, its status check) costs more than the FMU's
-internal step itself.
+called once per communication step (fmi2DoStep, fmi2GetReal) go to the library
+directly through prototypes of their own, status checked here: fmpy's wrapper
+of each call (its optional call logger, its status check) costs more than the
+FMU's internal step itself.  :attr:`RotorSlave.buffer` is the FMU's output
+buffer (samples a step can return, ``c/model_buffer.c``; 0: none).
 """
 from __future__ import annotations
 
@@ -47,6 +48,7 @@ class RotorSlave:
         self._tmp = tempfile.TemporaryDirectory(prefix="rotorsim-fmu-")
         self.description = read_model_description(str(fmu_path))
         self.vrs = {var.name: var.valueReference for var in self.description.modelVariables}
+        self.buffer = sum(1 for name in self.vrs if name.startswith("buffer") and name.endswith("_angle"))
         self.messages: list[str] = []
         self._logger = fmi2CallbackLoggerTYPE(self._log)
         self._callbacks = fmi2CallbackFunctions(logger=self._logger, allocateMemory=defaultCallbacks.allocateMemory,
@@ -156,11 +158,26 @@ class Reader:
             raise FMICallException(function="fmi2GetReal", status=status)
         return self.array
 
+    def read_rows(self, rows: int, width: int) -> np.ndarray:
+        """The first ``rows`` x ``width`` values as a (rows, width) view (one fmi2GetReal of them)."""
+        slave, n = self._slave, rows * width
+        status = slave._get_real(slave.fmu.component, self._vrs, n, self._values)
+        if status > FMI2_WARNING:
+            raise FMICallException(function="fmi2GetReal", status=status)
+        return self.array[:n].reshape(rows, width)
+
 
 def output_vrs_of(description, nodes) -> list[int]:
     """Value references of x_i, y_i of each node, interleaved, from a model description."""
     names = {var.name: var.valueReference for var in description.modelVariables}
     return [names[f"{axis}_{i}"] for i in nodes for axis in ("x", "y")]
+
+
+def buffer_vrs_of(description, nodes, rows: int) -> list[int]:
+    """Value references of ``rows`` buffered samples, row after row: angle, then x, y of each node."""
+    names = {var.name: var.valueReference for var in description.modelVariables}
+    return [names[f"buffer{j}_{part}"] for j in range(rows)
+            for part in ["angle"] + [f"{axis}_{i}" for i in nodes for axis in ("x", "y")]]
 
 
 def observed_nodes(description) -> list[int]:

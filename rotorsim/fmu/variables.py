@@ -5,6 +5,11 @@ that they agree).  Outputs of the k-th observed node ``i`` are ``x_<i>``,
 ``y_<i>`` and ``amplitude_<i>`` at ``OUTPUTS + 3k + (0, 1, 2)``.  Port k
 (1-based in names, 0-based here) has inputs ``port<k>_fx``, ``port<k>_fy`` and
 outputs ``port<k>_x``, ``_y``, ``_vx``, ``_vy`` at ``PORTS + 6k + (0 .. 5)``.
+An FMU with an output buffer of B samples (``c/model_buffer.c``) has the Integer
+parameter ``sample_every``, the Integer output ``samples_in_buffer`` and, for
+each row j < B, ``buffer<j>_angle`` and ``buffer<j>_x_<i>``, ``buffer<j>_y_<i>``
+of each observed node at ``BUFFER + j (1 + 2 n_obs) + (0, 1 + 2k, 2 + 2k)``:
+the rows of a block are consecutive value references.
 """
 from __future__ import annotations
 
@@ -16,8 +21,10 @@ BACKWARD_AMPLITUDE, BACKWARD_PHASE = 5, 6
 RATIO_AMPLITUDE, RATIO_N, RATIO_PHASE = 7, 8, 9
 DAMPING_ALPHA, DAMPING_BETA = 10, 11
 UNBALANCE_NODE, BACKWARD_NODE, RATIO_NODE = 12, 13, 14
+SAMPLE_EVERY, SAMPLES_IN_BUFFER = 15, 16
 OUTPUTS = 100
 PORTS = 1_000_000_000
+BUFFER = 2_000_000_000
 
 
 @dataclass(frozen=True)
@@ -32,10 +39,12 @@ class Variable:
     description: str
     min: float | int | None = None
     max: float | int | None = None
+    start: int | None = None        # a parameter's start value when it is not one of FMUParameters
+    discrete: bool = False          # an output that changes only at communication points
 
     @property
     def variability(self) -> str:
-        return "fixed" if self.causality == "parameter" else "continuous"
+        return "fixed" if self.causality == "parameter" else "discrete" if self.discrete else "continuous"
 
 
 #: Real parameters: (value reference, name, unit, description).
@@ -144,4 +153,33 @@ def variables(observed, positions, labels, free_nodes: list[int]) -> list[Variab
         out += [Variable(f"x_{node}", vx, "Real", "output", "m", f"displacement x = Re z of {where}"),
                 Variable(f"y_{node}", vy, "Real", "output", "m", f"displacement y = Im z of {where}"),
                 Variable(f"amplitude_{node}", va, "Real", "output", "m", f"orbit radius |z| of {where}")]
+    return out
+
+
+def buffer_row_width(n_observed: int) -> int:
+    """Values per buffered sample: the angle, then x, y of each observed node."""
+    return 1 + 2 * n_observed
+
+
+def buffer_variables(observed, buffer: int) -> list[Variable]:
+    """``sample_every``, ``samples_in_buffer`` and the buffer's rows (module docstring) for ``observed`` nodes;
+    none when ``buffer`` is 0."""
+    if not buffer:
+        return []
+    out = [Variable("sample_every", SAMPLE_EVERY, "Integer", "parameter", None,
+                    f"buffer a sample every this many internal steps, at t = start + n sample_every internal_step "
+                    f"(0: no buffer); an fmi2DoStep stops at each such time within it and may hold at most "
+                    f"{buffer}", min=0, start=0),
+           Variable("samples_in_buffer", SAMPLES_IN_BUFFER, "Integer", "output", None,
+                    "rows buffer0 .. of the samples the last fmi2DoStep passed (the rows after them are NaN)",
+                    discrete=True)]
+    width = buffer_row_width(len(observed))
+    for j in range(buffer):
+        at = BUFFER + j * width
+        out.append(Variable(f"buffer{j}_angle", at, "Real", "output", "rad",
+                            f"sample {j} of the last fmi2DoStep: spin angle phi", discrete=True))
+        for k, node in enumerate(observed):
+            out += [Variable(f"buffer{j}_{axis}_{node}", at + 1 + 2 * k + part, "Real", "output", "m",
+                             f"sample {j} of the last fmi2DoStep: displacement {axis} of node {node}", discrete=True)
+                    for part, axis in enumerate(("x", "y"))]
     return out

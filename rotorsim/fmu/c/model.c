@@ -10,6 +10,8 @@
 
 /* Bytes of the port inputs (fx, fy and their derivatives per port), at least 1 to allocate. */
 #define PORT_BYTES(d) (4 * (size_t)(d)->n_ports * sizeof(double))
+/* Bytes of the output buffer. */
+#define BUFFER_BYTES(d) ((size_t)(d)->buffer * BUFFER_ROW(d) * sizeof(double))
 
 /* ---- life cycle ----------------------------------------------------------- */
 
@@ -22,6 +24,7 @@ void model_reset(Model *m) {
     m->s.n_dof = n;
     memset(m->z, 0, 3 * (size_t)n * sizeof(cplx));
     memset(m->port_in, 0, PORT_BYTES(m->d));
+    buffer_clear(m);
     m->c_ok = m->s0_ok = 0;
 }
 
@@ -43,11 +46,12 @@ int model_new(const char *resource_dir, Model **out, char *msg, size_t len) {
         m->z = malloc((8 * n + band) * sizeof(cplx));
         m->C = malloc(2 * band * sizeof(double));
         m->port_in = malloc(PORT_BYTES(d) + 1);
+        m->buf = malloc(BUFFER_BYTES(d) + 1);
         if (d->n_bearings)   /* real band of 2n rows, 4 kd + 3 wide, its pivots, 8 values per bearing */
             m->Sr = malloc((2 * n * (size_t)(4 * d->kd + 4) + 8 * (size_t)d->n_bearings) * sizeof(double));
     }
-    if (!m || !m->z || !m->C || !m->port_in || (d->n_bearings && !m->Sr)) {
-        if (m) { free(m->z); free(m->C); free(m->port_in); free(m->Sr); free(m); }
+    if (!m || !m->z || !m->C || !m->port_in || !m->buf || (d->n_bearings && !m->Sr)) {
+        if (m) { free(m->z); free(m->C); free(m->port_in); free(m->buf); free(m->Sr); free(m); }
         rotor_data_free(d);
         snprintf(msg, len, "out of memory");
         return -1;
@@ -69,23 +73,28 @@ void model_free(Model *m) {
     free(m->z);
     free(m->C);
     free(m->port_in);
+    free(m->buf);
     free(m->Sr);
     free(m);
 }
 
 double model_time(const Model *m) { return m->s.time; }
-void model_set_time(Model *m, double t) { m->s.time = t; }
+void model_set_time(Model *m, double t) { m->s.time = m->s.origin = t; }
 
 /* ---- state blob ------------------------------------------------------------- */
 
 #define STATE_Z_BYTES(d) (3 * (size_t)(d)->n_dof * sizeof(cplx))
 
-size_t model_state_size(const Model *m) { return sizeof(Scalars) + STATE_Z_BYTES(m->d) + PORT_BYTES(m->d); }
+/* The blob: Scalars, z v a, the port inputs, the output buffer. */
+#define BUFFER_AT(d) (sizeof(Scalars) + STATE_Z_BYTES(d) + PORT_BYTES(d))
+
+size_t model_state_size(const Model *m) { return BUFFER_AT(m->d) + BUFFER_BYTES(m->d); }
 
 void model_state_save(const Model *m, void *blob) {
     memcpy(blob, &m->s, sizeof(Scalars));
     memcpy((char *)blob + sizeof(Scalars), m->z, STATE_Z_BYTES(m->d));
     memcpy((char *)blob + sizeof(Scalars) + STATE_Z_BYTES(m->d), m->port_in, PORT_BYTES(m->d));
+    memcpy((char *)blob + BUFFER_AT(m->d), m->buf, BUFFER_BYTES(m->d));
 }
 
 int model_state_check(const Model *m, const void *blob, char *msg, size_t len) {
@@ -96,8 +105,9 @@ int model_state_check(const Model *m, const void *blob, char *msg, size_t len) {
         return -1;
     }
     if (!isfinite(s.time) || !isfinite(s.speed) || !isfinite(s.speed_der) || !isfinite(s.angle) ||
-        !isfinite(s.a_speed) || !isfinite(s.a_speed_der) || (s.started != 0 && s.started != 1)) {
-        snprintf(msg, len, "the state holds a non-finite time, speed or angle");
+        !isfinite(s.a_speed) || !isfinite(s.a_speed_der) || !isfinite(s.origin) || (s.started != 0 && s.started != 1) ||
+        s.n_buffered < 0 || s.n_buffered > m->d->buffer) {
+        snprintf(msg, len, "the state holds a non-finite time, speed or angle, or a bad sample count");
         return -1;
     }
     double ports[4 * 64];
@@ -123,5 +133,6 @@ void model_state_restore(Model *m, const void *blob) {
     memcpy(&m->s, blob, sizeof(Scalars));
     memcpy(m->z, (const char *)blob + sizeof(Scalars), STATE_Z_BYTES(m->d));
     memcpy(m->port_in, (const char *)blob + sizeof(Scalars) + STATE_Z_BYTES(m->d), PORT_BYTES(m->d));
+    memcpy(m->buf, (const char *)blob + BUFFER_AT(m->d), BUFFER_BYTES(m->d));
     m->c_ok = m->s0_ok = 0;
 }

@@ -28,10 +28,15 @@
 #define VR_UNBALANCE_NODE 12
 #define VR_BACKWARD_NODE 13
 #define VR_RATIO_NODE 14
+#define VR_SAMPLE_EVERY 15
+#define VR_SAMPLES_IN_BUFFER 16
 /* Outputs of observed node k: x at VR_OUTPUTS + 3k, y at + 1, amplitude at + 2. */
 #define VR_OUTPUTS 100
 /* Port k (model_ports.c): fx, fy, x, y, vx, vy at VR_PORTS + 6k + 0 .. 5. */
 #define VR_PORTS 1000000000u
+/* The output buffer (model_buffer.c): sample j holds angle, then x, y of each observed node, at
+ * VR_BUFFER + j (1 + 2 n_obs) + 0 .. 2 n_obs. */
+#define VR_BUFFER 2000000000u
 
 /* An fmi2DoStep may take at most this many internal steps. */
 #define MAX_INTERNAL_STEPS 10000000.0
@@ -61,7 +66,9 @@ ROTORSIM_INTERNAL double model_time(const Model *m);
 ROTORSIM_INTERNAL void model_set_time(Model *m, double t);
 /* Advance from t_c (the caller checked it is model_time(m) within roundoff)
  * to t_c + H in ceil(H / internal_step) equal internal steps, the input speed
- * following speed + speed' (t - t_c); afterwards the time is t_c + H. */
+ * following speed + speed' (t - t_c); afterwards the time is t_c + H.  With
+ * sample_every > 0 the rotor stops at every sample time within the step and
+ * buffers the outputs there (model_buffer.c). */
 ROTORSIM_INTERNAL int model_do_step(Model *m, double tc, double H, char *msg, size_t len);
 
 /* The state as a flat blob (parameters, time, inputs, angle, z, v, a, port inputs). */

@@ -18,7 +18,8 @@ typedef struct {
     RotorParams p;
     double time, speed, speed_der, angle;
     double a_speed, a_speed_der;
-    int started, n_dof;
+    double origin;                      /* the sample grid's first point: the experiment's start time */
+    int started, n_dof, n_buffered;     /* n_buffered: samples in the buffer after the last step */
 } Scalars;
 
 struct Model {
@@ -28,10 +29,23 @@ struct Model {
     cplx *S, *rpiv, *rhs, *zs, *vs, *w; /* work */
     double *C, *S0;                     /* C for (c_alpha, c_beta), S0 = M + h/2 C + h^2/4 K for s0_h */
     double *port_in;                    /* state: fx, fy, dfx/dt, dfy/dt of each port */
+    double *buf;                        /* state: the output buffer, d->buffer rows of 1 + 2 n_obs (NaN: empty) */
     double *Sr, *blk;                   /* with bearings: real band + pivots; blocks at the step's speed */
     double c_alpha, c_beta, s0_h;
     int c_ok, s0_ok;
 };
+
+/* A breakpoint or step end within GRID_SNAP of a step (a sample interval) of a grid point is on it
+ * (rotorsim/simulation.py's SNAP). */
+#define GRID_SNAP 1e-9
+
+/* The step of model_do_step without the buffer: from tc to tc + H in ceil(H / internal_step) equal
+ * internal steps (model_step.c). */
+ROTORSIM_INTERNAL int model_advance(Model *m, double tc, double H, char *msg, size_t len);
+/* Empty the output buffer (every value NaN, no samples). */
+ROTORSIM_INTERNAL void buffer_clear(Model *m);
+/* Values per buffered sample: the angle, then x, y of each observed node. */
+#define BUFFER_ROW(d) (1 + 2 * (size_t)(d)->n_obs)
 
 /* 0, or -1 with a message when a parameter of p is out of range for d
  * (the checks of model_check_real and model_check_integer). */

@@ -158,14 +158,14 @@ static int finite_state(const Model *m) {
     return 1;
 }
 
-int model_do_step(Model *m, double tc, double H, char *msg, size_t len) {
+int model_advance(Model *m, double tc, double H, char *msg, size_t len) {
     const double ratio = H / m->s.p.internal_step;
     if (!(ratio <= MAX_INTERNAL_STEPS)) {
         snprintf(msg, len, "communicationStepSize = %g would take %g internal steps of internal_step = %g; "
                  "at most %g are allowed per fmi2DoStep", H, ratio, m->s.p.internal_step, MAX_INTERNAL_STEPS);
         return -1;
     }
-    long steps = (long)ceil(ratio - 1e-9);
+    long steps = (long)ceil(ratio - GRID_SNAP);
     if (steps < 1) steps = 1;
     const double h = H / (double)steps;
     ensure_matrices(m, h);

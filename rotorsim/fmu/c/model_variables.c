@@ -8,7 +8,8 @@
 static const char *const REAL_NAMES[] = {
     "speed", "angle", "internal_step", "unbalance_me", "unbalance_phase", "backward_amplitude",
     "backward_phase", "ratio_amplitude", "ratio_n", "ratio_phase", "damping_alpha", "damping_beta"};
-static const char *const INTEGER_NAMES[] = {"unbalance_node", "backward_node", "ratio_node"};
+static const char *const INTEGER_NAMES[] = {"unbalance_node", "backward_node", "ratio_node", "sample_every",
+                                             "samples_in_buffer"};
 
 static double *param_real(RotorParams *p, unsigned vr) {
     switch (vr) {
@@ -31,18 +32,24 @@ static int *param_integer(RotorParams *p, unsigned vr) {
     case VR_UNBALANCE_NODE: return &p->unbalance_node;
     case VR_BACKWARD_NODE: return &p->backward_node;
     case VR_RATIO_NODE: return &p->ratio_node;
+    case VR_SAMPLE_EVERY: return &p->sample_every;
     default: return NULL;
     }
 }
 
 static int unknown_real(const Model *m, unsigned vr, char *msg, size_t len) {
-    snprintf(msg, len, "unknown Real value reference %u (Real variables: 0-%d, %d-%d and %u ports from %u)", vr,
-             VR_LAST_SCALAR_REAL, VR_OUTPUTS, VR_OUTPUTS + 3 * m->d->n_obs - 1, (unsigned)m->d->n_ports, VR_PORTS);
+    snprintf(msg, len, "unknown Real value reference %u (Real variables: 0-%d, %d-%d, %u ports from %u and %zu "
+             "buffer values from %u)", vr, VR_LAST_SCALAR_REAL, VR_OUTPUTS, VR_OUTPUTS + 3 * m->d->n_obs - 1,
+             (unsigned)m->d->n_ports, VR_PORTS, (size_t)m->d->buffer * BUFFER_ROW(m->d), VR_BUFFER);
     return -1;
 }
 
 static int is_output(const Model *m, unsigned vr) {
     return vr >= VR_OUTPUTS && vr - VR_OUTPUTS < 3u * (unsigned)m->d->n_obs;
+}
+
+static int is_buffered(const Model *m, unsigned vr) {
+    return vr >= VR_BUFFER && (size_t)(vr - VR_BUFFER) < (size_t)m->d->buffer * BUFFER_ROW(m->d);
 }
 
 static double z_part(const Model *m, int node, int part) {
@@ -56,6 +63,7 @@ int model_get_real(const Model *m, unsigned vr, double *value, char *msg, size_t
     if (vr == VR_SPEED) *value = m->s.speed;
     else if (vr == VR_ANGLE) *value = m->s.angle;
     else if (vr <= VR_LAST_SCALAR_REAL) *value = *param_real((RotorParams *)&m->s.p, vr);
+    else if (is_buffered(m, vr)) *value = m->buf[vr - VR_BUFFER];
     else if (vr >= VR_PORTS) {
         int part = 0;
         if (port_of(m, vr, &part) < 0) return unknown_real(m, vr, msg, len);
@@ -86,7 +94,7 @@ static int check_param_real(unsigned vr, double v, char *msg, size_t len) {
 int model_check_real(const Model *m, unsigned vr, double value, int parameters_settable, char *msg, size_t len) {
     int part = 0;
     if (port_of(m, vr, &part) >= 0) return port_check(m, vr, value, msg, len);
-    if (vr == VR_ANGLE || is_output(m, vr)) {
+    if (vr == VR_ANGLE || is_output(m, vr) || is_buffered(m, vr)) {
         snprintf(msg, len, "value reference %u is an output; outputs cannot be set", vr);
         return -1;
     }
@@ -119,10 +127,14 @@ void model_set_real(Model *m, unsigned vr, double value) {
 }
 
 int model_get_integer(const Model *m, unsigned vr, int *value, char *msg, size_t len) {
+    if (vr == VR_SAMPLES_IN_BUFFER) {
+        *value = m->s.n_buffered;
+        return 0;
+    }
     const int *p = param_integer((RotorParams *)&m->s.p, vr);
     if (!p) {
         snprintf(msg, len, "unknown Integer value reference %u (Integer variables: %d-%d)", vr,
-                 VR_UNBALANCE_NODE, VR_RATIO_NODE);
+                 VR_UNBALANCE_NODE, VR_SAMPLES_IN_BUFFER);
         return -1;
     }
     *value = *p;
@@ -157,15 +169,25 @@ static int check_node(const RotorData *d, unsigned vr, int node, char *msg, size
     return 0;
 }
 
+static int check_sample_every(int value, char *msg, size_t len) {
+    if (value >= 0) return 0;
+    snprintf(msg, len, "Expected sample_every >= 0 (0: no buffer) but was %d", value);
+    return -1;
+}
+
 int model_check_integer(const Model *m, unsigned vr, int value, int parameters_settable, char *msg, size_t len) {
     int dummy;
     if (model_get_integer(m, vr, &dummy, msg, len)) return -1;
+    if (vr == VR_SAMPLES_IN_BUFFER) {
+        snprintf(msg, len, "samples_in_buffer (value reference %u) is an output; outputs cannot be set", vr);
+        return -1;
+    }
     if (!parameters_settable) {
         snprintf(msg, len, "%s is a fixed parameter: it can be set only before fmi2ExitInitializationMode",
                  INTEGER_NAMES[vr - VR_UNBALANCE_NODE]);
         return -1;
     }
-    return check_node(m->d, vr, value, msg, len);
+    return vr == VR_SAMPLE_EVERY ? check_sample_every(value, msg, len) : check_node(m->d, vr, value, msg, len);
 }
 
 void model_set_integer(Model *m, unsigned vr, int value) { *param_integer(&m->s.p, vr) = value; }
@@ -198,5 +220,5 @@ int model_check_params(const RotorData *d, const RotorParams *p, char *msg, size
         if (check_param_real(vr, *param_real(&q, vr), msg, len)) return -1;
     for (unsigned vr = VR_UNBALANCE_NODE; vr <= VR_RATIO_NODE; vr++)
         if (check_node(d, vr, *param_integer(&q, vr), msg, len)) return -1;
-    return 0;
+    return check_sample_every(q.sample_every, msg, len);
 }

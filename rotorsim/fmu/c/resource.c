@@ -1,10 +1,10 @@
-/* resource.c: read and check resources/rotor.bin (format version 3).
+/* resource.c: read and check resources/rotor.bin (format version 4).
  *
  * Layout (little-endian; the specification is rotorsim/fmu/resource.py):
  *
  *   offset  bytes  type         field
  *   0       8      char[8]      magic "ROTORFMU"
- *   8       4      uint32       version (3)
+ *   8       4      uint32       version (4)
  *   12      4      uint32       header_bytes (184)
  *   16      8      uint64       file_bytes: the whole file, CRC included
  *   24      4      uint32       n_dof   (free DOF)
@@ -22,6 +22,7 @@
  *                  int32[n_nodes]         node_dof (-1: pinned)
  *                  int32[n_obs]           observed nodes
  *                  int32[n_ports]         port nodes (none pinned)
+ *                  uint32                 buffer: samples of the output buffer (0: none)
  *                  the bearing section    (resource_bearings.c)
  *   end-4   4      uint32       CRC-32 (as zlib.crc32) of every byte before it
  *
@@ -113,7 +114,7 @@ static int check_header(const unsigned char *b, size_t size, const char *path, c
         return fail(msg, len, what, path);
     }
     const uint64_t fixed = HEADER_BYTES + 4ull * 8ull * n_dof * (2ull * kd + 1ull) +
-                           4ull * (n_nodes + n_obs + n_ports);
+                           4ull * (n_nodes + n_obs + n_ports) + 4ull;
     long long bearing_bytes = fixed + 4 <= size ? bearing_section_bytes(b + fixed, size - 4 - fixed, NULL) : -1;
     if (bearing_bytes < 0) {
         snprintf(what, sizeof what, "the bearing section at offset %llu does not fit the file's %zu bytes",
@@ -127,6 +128,12 @@ static int check_header(const unsigned char *b, size_t size, const char *path, c
         return fail(msg, len, what, path);
     }
     if (crc32_of(b, size - 4) != u32(b + size - 4)) return fail(msg, len, "corrupt (CRC-32 mismatch)", path);
+    const uint64_t buffer = u32(b + fixed - 4);
+    if (buffer * (1ull + 2ull * n_obs) > ROTOR_MAX_BUFFER_VALUES) {
+        snprintf(what, sizeof what, "Expected buffer * (1 + 2 n_obs) <= %u values but buffer = %llu with n_obs = %u",
+                 ROTOR_MAX_BUFFER_VALUES, (unsigned long long)buffer, n_obs);
+        return fail(msg, len, what, path);
+    }
     if (memchr(b + 40, 0, ROTOR_GUID_BYTES) == NULL) return fail(msg, len, "guid is not NUL terminated", path);
     return 0;
 }
@@ -177,7 +184,9 @@ static int parse(const unsigned char *b, RotorData *d) {
     for (int i = 0; i < d->n_nodes; i++, p += 4) d->node_dof[i] = i32(p);
     for (int k = 0; k < d->n_obs; k++, p += 4) d->observed[k] = i32(p);
     for (int k = 0; k < d->n_ports; k++, p += 4) d->ports[k] = i32(p);
-    return bearing_section_parse(p, d);
+    d->buffer = (int)u32(p);
+    q->sample_every = 0;
+    return bearing_section_parse(p + 4, d);
 }
 
 static RotorData *alloc_data(const unsigned char *b) {

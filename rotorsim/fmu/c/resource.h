@@ -11,7 +11,9 @@
 #include <stddef.h>
 
 #define ROTOR_RESOURCE_FILE "rotor.bin"
-#define ROTOR_RESOURCE_VERSION 3u
+#define ROTOR_RESOURCE_VERSION 4u
+/* The most values (1 + 2 n_obs per sample) an output buffer may hold. */
+#define ROTOR_MAX_BUFFER_VALUES (1u << 24)
 #define ROTOR_GUID_BYTES 48
 #define ROTOR_MAX_KD 8
 
@@ -24,6 +26,7 @@ typedef struct {
     double backward_amplitude, backward_phase;   /* N, rad */
     double ratio_amplitude, ratio_n, ratio_phase; /* N, 1, rad */
     int unbalance_node, backward_node, ratio_node;
+    int sample_every;                            /* 0: no buffering (default, not in the file) */
 } RotorParams;
 
 /* A bearing (resource_bearings.c): its free z DOF and its PCHIP pieces,
@@ -42,6 +45,7 @@ typedef struct {
     int *node_dof;            /* free-DOF index of each node's z, -1 if pinned */
     int *observed;            /* node of each observed output group */
     int *ports;               /* node of each port (never a pinned one) */
+    int buffer;               /* samples the output buffer holds (model_buffer.c); 0: none */
     RotorParams defaults;
     int n_bearings;           /* 0: the complex path; else the real interleaved one (model_bearings.c) */
     RotorBearing *bearings;

@@ -19,8 +19,9 @@ from fmpy.validation import validate_fmu
 
 from rotorsim.assembly import assemble
 from rotorsim.excitation import Unbalance
-from rotorsim.fmu import FMUInputError, build_fmu
+from rotorsim.fmu import FMUCallError, FMUInputError, build_fmu
 from rotorsim.fmu.master import FMUEngine
+from rotorsim.fmu.slave import RotorSlave
 from rotorsim.io import load_rotor
 from rotorsim.profiles import SpeedProfile
 from rotorsim.simulation import RunRequest
@@ -170,3 +171,20 @@ def test_a_bad_buffer_size_is_refused_with_its_value(model, tmp_path, buffer, ex
     """Reference: build_fmu's documented range (an integer, at most 2^24 buffered values)."""
     with pytest.raises(FMUInputError, match=expected):
         build_fmu(model, tmp_path / "bad.fmu", EXCITATION, internal_step=DT, buffer=buffer)
+
+
+def test_an_fmu_without_buffer_has_no_buffer_variables(model, tmp_path):
+    """Reference: the FMU without buffer (build_fmu's default) as before it existed — no sample_every,
+    samples_in_buffer or buffer rows in its model description, and the C model refuses their value
+    references as unknown."""
+    from rotorsim.fmu import variables as v
+
+    plain = build_fmu(model, tmp_path / "plain.fmu", EXCITATION, internal_step=DT)
+    names = {var.name for var in read_model_description(str(plain)).modelVariables}
+    assert not {"sample_every", "samples_in_buffer", "buffer0_angle"} & names
+    with RotorSlave(plain) as slave:
+        slave.initialize(0.0, None, SPEED0, 0.0)
+        for kind, vr in (("Integer", v.SAMPLE_EVERY), ("Integer", v.SAMPLES_IN_BUFFER), ("Real", v.BUFFER)):
+            with pytest.raises(FMUCallError) as info, slave.checked():
+                getattr(slave.fmu, f"get{kind}")([vr])
+            assert any(f"unknown {kind} value reference {vr}" in m for m in info.value.messages), info.value

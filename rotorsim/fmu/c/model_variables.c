@@ -127,14 +127,15 @@ void model_set_real(Model *m, unsigned vr, double value) {
 }
 
 int model_get_integer(const Model *m, unsigned vr, int *value, char *msg, size_t len) {
-    if (vr == VR_SAMPLES_IN_BUFFER) {
+    const int buffered = m->d->buffer > 0;   /* sample_every and samples_in_buffer exist only with a buffer */
+    if (vr == VR_SAMPLES_IN_BUFFER && buffered) {
         *value = m->s.n_buffered;
         return 0;
     }
-    const int *p = param_integer((RotorParams *)&m->s.p, vr);
+    const int *p = vr == VR_SAMPLE_EVERY && !buffered ? NULL : param_integer((RotorParams *)&m->s.p, vr);
     if (!p) {
         snprintf(msg, len, "unknown Integer value reference %u (Integer variables: %d-%d)", vr,
-                 VR_UNBALANCE_NODE, VR_SAMPLES_IN_BUFFER);
+                 VR_UNBALANCE_NODE, buffered ? VR_SAMPLES_IN_BUFFER : VR_RATIO_NODE);
         return -1;
     }
     *value = *p;

@@ -7,10 +7,13 @@ STEPS steps from rest:
 - constant speed SPEED0 and a run-up from SPEED0 at SLOPE rad/s^2;
 - rotorsim: ``engine.run(RunRequest.of(model, profile, [Unbalance], dt=H, sample_every=1))``,
   the whole call (every internal step returned), for the FMU engine (one engine reused, so its
-  FMU is built once, in the untimed warm-up) and the numpy engine;
+  FMU is built once, in the untimed warm-up) with its output buffer (``FMUEngine()``: one
+  fmi2DoStep and one fmi2GetReal per 64 samples, ``rotorsim/fmu/c/model_buffer.c``) and without
+  (``FMUEngine(buffer=0)``: one of each per sample), and the numpy engine;
 - ROSS: ``run_time_response(speed, F, t, method="newmark", C=C)``, the whole call (the rotor,
   the force table and C built before it; ``timeint_bench.ross_run``);
-- the ratio ROSS / rotorsim per step (issue 14: >= 20 for the FMU).
+- the ratio ROSS / rotorsim per step (issue 14: >= 20 for the FMU; "ROSS/FMU" is the buffered
+  engine's, "ROSS/FMU1" the per-sample one's).
 
 rotorsim is timed first, ROSS after it is imported: importing ROSS slows the Python-level
 loops that run after it in the process (measured: the FMU engine from ~9 to 11-27 us a step).
@@ -73,22 +76,23 @@ def main() -> None:
     # rotorsim is timed before ROSS is imported: measured here, importing ROSS (numba, plotly, CoolProp,
     # ...) slows every Python-level loop run after it in the process, rotorsim's FMU engine from
     # ~9 to 11-27 us a step.  ROSS is then timed in the same process.
-    with FMUEngine() as fmu, threadpool_limits(limits=1, user_api="blas"):
-        ours = {name: (rotorsim_us(fmu, model, profile), rotorsim_us(NumpyEngine(), model, profile))
+    with FMUEngine() as fmu, FMUEngine(buffer=0) as fmu1, threadpool_limits(limits=1, user_api="blas"):
+        ours = {name: (rotorsim_us(fmu, model, profile), rotorsim_us(fmu1, model, profile),
+                       rotorsim_us(NumpyEngine(), model, profile))
                 for name, profile in profiles().items()}
     rs = import_ross()
     print(f"end to end: {rotor.name}, unbalance {ME} kg m at {AT} m, {STEPS} steps of {H} s, every step "
           f"returned; median of {REPEATS} (ROSS {ROSS_REPEATS}); rotorsim timed before ROSS is imported")
     print(f"machine: {machine('' if isinstance(rs, str) else rs.__version__)}")
-    print(f"{'scenario':<16} {'FMU us/step':>12} {'numpy us/step':>14} {'ROSS us/step':>13} {'ROSS/FMU':>9} "
-          f"{'ROSS/numpy':>11}")
+    print(f"{'scenario':<16} {'FMU us/step':>12} {'FMU1 us/step':>13} {'numpy us/step':>14} {'ROSS us/step':>13} "
+          f"{'ROSS/FMU':>9} {'ROSS/FMU1':>10} {'ROSS/numpy':>11}")
     with threadpool_limits(limits=1, user_api="blas"):
         for name, profile in profiles().items():
-            t_fmu, t_numpy = ours[name]
+            t_fmu, t_fmu1, t_numpy = ours[name]
             t_ross = None if isinstance(rs, str) else ross_us(rs, rotor, rotor.damping, profile)
-            ratios = (f"{t_ross:>13.1f} {t_ross / t_fmu:>9.1f} {t_ross / t_numpy:>11.1f}" if t_ross
-                      else f"{'-':>13} {'-':>9} {'-':>11}")
-            print(f"{name:<16} {t_fmu:>12.2f} {t_numpy:>14.2f} {ratios}")
+            ratios = (f"{t_ross:>13.1f} {t_ross / t_fmu:>9.1f} {t_ross / t_fmu1:>10.1f} {t_ross / t_numpy:>11.1f}"
+                      if t_ross else f"{'-':>13} {'-':>9} {'-':>10} {'-':>11}")
+            print(f"{name:<16} {t_fmu:>12.2f} {t_fmu1:>13.2f} {t_numpy:>14.2f} {ratios}")
 
 
 if __name__ == "__main__":

@@ -47,7 +47,7 @@ from .errors import FMUInputError
 from .export import build_fmu, default_buffer, library
 from .parameters import FMUParameters
 from .resource import model_bands, node_dof_map, unpack
-from .slave import RotorSlave, buffer_vrs_of, observed_nodes, output_vrs_of, unzipped_resource
+from .slave import RotorSlave, observed_nodes, output_vrs_of, unzipped_resource
 
 
 def check_fmu(fmu_path, model: Model, description, nodes) -> None:
@@ -115,7 +115,7 @@ def run_on(slave: RotorSlave, request: RunRequest, progress: Progress | None = N
     steps = len(t) - 1
     every = progress_stride(steps)
     rows = slave.buffer
-    block = slave.reader(buffer_vrs_of(slave.description, request.nodes, rows)) if rows else None
+    block = slave.reader(slave.buffer_vrs(request.nodes, rows)) if rows else None
     sample_point = np.flatnonzero(is_sample)
     ends = [int(sample_point[n]) for n in snap_at] + (list(range(every, steps + 1, every)) if progress else [])
     # Python floats and bools in the loop: numpy scalars cost more per step than the FMU's internal step.

@@ -49,6 +49,7 @@ class RotorSlave:
         self.description = read_model_description(str(fmu_path))
         self.vrs = {var.name: var.valueReference for var in self.description.modelVariables}
         self.buffer = sum(1 for name in self.vrs if name.startswith("buffer") and name.endswith("_angle"))
+        self.observed = observed_nodes(self.description)
         self.messages: list[str] = []
         self._logger = fmi2CallbackLoggerTYPE(self._log)
         self._callbacks = fmi2CallbackFunctions(logger=self._logger, allocateMemory=defaultCallbacks.allocateMemory,
@@ -136,6 +137,14 @@ class RotorSlave:
         if status > FMI2_WARNING:
             raise FMICallException(function="fmi2DoStep", status=status)
 
+    def buffer_vrs(self, nodes, rows: int) -> list[int]:
+        """Value references of ``rows`` buffered samples, row after row: angle, then x, y of each node
+        (the layout of rotorsim/fmu/variables.py, row 0's from the model description)."""
+        row = np.array([self.vrs["buffer0_angle"]] + [self.vrs[f"buffer0_{axis}_{i}"] for i in nodes
+                                                       for axis in ("x", "y")])
+        width = v.buffer_row_width(len(self.observed))
+        return (row[None, :] + width * np.arange(rows)[:, None]).ravel().tolist()
+
     def reader(self, vrs) -> Reader:
         """A reader of the Real values of ``vrs`` into a numpy array."""
         return Reader(self, vrs)
@@ -171,13 +180,6 @@ def output_vrs_of(description, nodes) -> list[int]:
     """Value references of x_i, y_i of each node, interleaved, from a model description."""
     names = {var.name: var.valueReference for var in description.modelVariables}
     return [names[f"{axis}_{i}"] for i in nodes for axis in ("x", "y")]
-
-
-def buffer_vrs_of(description, nodes, rows: int) -> list[int]:
-    """Value references of ``rows`` buffered samples, row after row: angle, then x, y of each node."""
-    names = {var.name: var.valueReference for var in description.modelVariables}
-    return [names[f"buffer{j}_{part}"] for j in range(rows)
-            for part in ["angle"] + [f"{axis}_{i}" for i in nodes for axis in ("x", "y")]]
 
 
 def observed_nodes(description) -> list[int]:

@@ -2,7 +2,7 @@
  * one co-simulation step, and its state as a flat blob.  Knows nothing of FMI
  * call order; every function that can fail returns 0 or -1 with a message.
  * Two models implement it: the rotor (model.c, model_variables.c,
- * model_step.c; its value references below) and the magnetic-bearing
+ * model_step.c, model_buffer.c; its value references below) and the magnetic-bearing
  * controller (amb_model.c, its own value references). */
 #ifndef ROTORSIM_MODEL_H
 #define ROTORSIM_MODEL_H

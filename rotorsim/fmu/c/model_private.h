@@ -1,6 +1,7 @@
 /* model_private.h: the Model's layout, shared by the files behind model.h
  * (model.c: life cycle and state blob; model_variables.c: get/set by value
- * reference; model_step.c: the Newmark step; model_ports.c: the ports;
+ * reference; model_step.c: the Newmark step; model_buffer.c: fmi2DoStep's step and
+ * the output buffer; model_ports.c: the ports;
  * model_bearings.c: the real interleaved step of a rotor with bearings) and by
  * nothing else. */
 #ifndef ROTORSIM_MODEL_PRIVATE_H

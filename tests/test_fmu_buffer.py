@@ -58,7 +58,7 @@ PROFILES = {
 def test_a_buffered_run_is_the_unbuffered_run_bit_for_bit(model, engines, name):
     """Reference: the same request on an FMU without buffer (a step and a read per sample) — times,
     speeds, angles, responses, snapshots and progress reports identical, for constant speed, ramps with
-    a breakpoint off and on the sample grid, sample_every 3, and sample counts (301, 251, 104) that are
+    a breakpoint off and on the sample grid, sample_every 3, and sample counts (301, 251, 105) that are
     not multiples of the 16-sample buffer."""
     profile, every = PROFILES[name]
     request = RunRequest.of(model, profile, EXCITATION, DT, observe=[4, 8], snapshots=3, sample_every=every)

@@ -74,7 +74,11 @@ def model_identifier(path: Path) -> str:
 
 def default_buffer(n_observed: int) -> int:
     """The engine's buffer for ``n_observed`` nodes: DEFAULT_BUFFER samples, fewer when that would exceed
-    BUFFER_VALUES values (a snapshot FMU observes every node), at least 1."""
+    BUFFER_VALUES values (a snapshot FMU observes every node), at least 1.
+
+    >>> default_buffer(2), default_buffer(13), default_buffer(100), default_buffer(1001)
+    (64, 64, 10, 1)
+    """
     return max(1, min(DEFAULT_BUFFER, BUFFER_VALUES // buffer_row_width(n_observed)))
 
 

@@ -188,3 +188,18 @@ def test_an_fmu_without_buffer_has_no_buffer_variables(model, tmp_path):
             with pytest.raises(FMUCallError) as info, slave.checked():
                 getattr(slave.fmu, f"get{kind}")([vr])
             assert any(f"unknown {kind} value reference {vr}" in m for m in info.value.messages), info.value
+
+
+def test_the_fmu_command_writes_a_buffered_fmu(tmp_path, capsys):
+    """Reference: `rotorsim fmu --buffer B`'s help — B rows of buffer outputs in the written FMU, the
+    JSON naming B; --buffer 0 is refused (the option takes B >= 1) as one line naming the option and value."""
+    from rotorsim.cli import main
+
+    out = tmp_path / "cli.fmu"
+    assert main(["fmu", str(CASE), "-o", str(out), "--buffer", "4", "--json"]) == 0
+    assert '"buffer": 4' in capsys.readouterr().out
+    names = {var.name for var in read_model_description(str(out)).modelVariables}
+    assert {"sample_every", "samples_in_buffer", "buffer3_angle"} <= names and "buffer4_angle" not in names
+    assert main(["fmu", str(CASE), "-o", str(tmp_path / "zero.fmu"), "--buffer", "0"]) == 2
+    err = capsys.readouterr().err
+    assert "--buffer" in err and "'0'" in err and len(err.splitlines()) == 1 and not (tmp_path / "zero.fmu").exists()

@@ -3,7 +3,7 @@ from __future__ import annotations
 
 from ..fmu.export import build_fmu
 from ..fmu.parameters import default_internal_step
-from .common import UsageError, add_rotor_args, finite_float, load_model, print_json, writable_target
+from .common import UsageError, add_rotor_args, finite_float, load_model, positive_int, print_json, writable_target
 from .excitation_args import add_excitation_args, excitation_from_args
 
 
@@ -16,6 +16,9 @@ def register(sub) -> None:
                    help="default internal step (s; default: omega h = 0.03 for the two lowest modes)")
     p.add_argument("--port", type=finite_float, action="append", default=[], metavar="AT",
                    help="a port at this node (m): inputs port<k>_fx/fy, outputs port<k>_x/y/vx/vy (repeatable)")
+    p.add_argument("--buffer", type=positive_int, default=0, metavar="B",
+                   help="an output buffer: one fmi2DoStep returns up to B samples (parameter sample_every, "
+                        "outputs samples_in_buffer and buffer<j>_*; docs/simulation.md); default none")
     p.set_defaults(run=run_fmu)
 
 
@@ -45,10 +48,10 @@ def run_fmu(args) -> int:
     excitation, node = excitation_from_args(args, model)
     step = internal_step(args, model)
     ports = _port_nodes(args, model)
-    build_fmu(model, out, [excitation], internal_step=step, ports=ports)
+    build_fmu(model, out, [excitation], internal_step=step, ports=ports, buffer=args.buffer)
     doc = {"rotor": model.rotor.name, "scheme": model.scheme, "fmu": str(out), "excitation": args.excitation,
            "node_at": float(model.node_positions[node]), "internal_step": step, "n_dof": model.n_dof,
-           "ports_at": [float(model.node_positions[n]) for n in ports]}
+           "ports_at": [float(model.node_positions[n]) for n in ports], "buffer": args.buffer}
     if args.json:
         print_json(doc)
     else:

@@ -3,10 +3,11 @@
 Each failing call raises :class:`~rotorsim.fmu.errors.FMUCallError` naming the
 function and carrying what the FMU logged.  The hot calls (set the speed and
 its slope, step, read the outputs) use preallocated ctypes arrays, and the two
-called once per sample (fmi2DoStep, fmi2GetReal) go to the library directly
-through prototypes of their own, status checked here: fmpy's wrapper of each
-call (its optional call logger, its status check) costs more than the FMU's
-internal step itself.
+called once per communication step (fmi2DoStep, fmi2GetReal) go to the library
+directly through prototypes of their own, status checked here: fmpy's wrapper
+of each call (its optional call logger, its status check) costs more than the
+FMU's internal step itself.  :attr:`RotorSlave.buffer` is the FMU's output
+buffer (samples a step can return, ``c/model_buffer.c``; 0: none).
 """
 from __future__ import annotations
 
@@ -47,6 +48,8 @@ class RotorSlave:
         self._tmp = tempfile.TemporaryDirectory(prefix="rotorsim-fmu-")
         self.description = read_model_description(str(fmu_path))
         self.vrs = {var.name: var.valueReference for var in self.description.modelVariables}
+        self.buffer = sum(1 for name in self.vrs if name.startswith("buffer") and name.endswith("_angle"))
+        self.observed = observed_nodes(self.description)
         self.messages: list[str] = []
         self._logger = fmi2CallbackLoggerTYPE(self._log)
         self._callbacks = fmi2CallbackFunctions(logger=self._logger, allocateMemory=defaultCallbacks.allocateMemory,
@@ -134,6 +137,14 @@ class RotorSlave:
         if status > FMI2_WARNING:
             raise FMICallException(function="fmi2DoStep", status=status)
 
+    def buffer_vrs(self, nodes, rows: int) -> list[int]:
+        """Value references of ``rows`` buffered samples, row after row: angle, then x, y of each node
+        (the layout of rotorsim/fmu/variables.py, row 0's from the model description)."""
+        row = np.array([self.vrs["buffer0_angle"]] + [self.vrs[f"buffer0_{axis}_{i}"] for i in nodes
+                                                       for axis in ("x", "y")])
+        width = v.buffer_row_width(len(self.observed))
+        return (row[None, :] + width * np.arange(rows)[:, None]).ravel().tolist()
+
     def reader(self, vrs) -> Reader:
         """A reader of the Real values of ``vrs`` into a numpy array."""
         return Reader(self, vrs)
@@ -155,6 +166,14 @@ class Reader:
         if status > FMI2_WARNING:
             raise FMICallException(function="fmi2GetReal", status=status)
         return self.array
+
+    def read_rows(self, rows: int, width: int) -> np.ndarray:
+        """The first ``rows`` x ``width`` values as a (rows, width) view (one fmi2GetReal of them)."""
+        slave, n = self._slave, rows * width
+        status = slave._get_real(slave.fmu.component, self._vrs, n, self._values)
+        if status > FMI2_WARNING:
+            raise FMICallException(function="fmi2GetReal", status=status)
+        return self.array[:n].reshape(rows, width)
 
 
 def output_vrs_of(description, nodes) -> list[int]:

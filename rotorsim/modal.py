@@ -89,17 +89,41 @@ class ModalResult:
     stable: bool
 
 
+@dataclass(frozen=True, eq=False)
+class SpeedParts:
+    """The dense K, D, M of a model at several speeds Omega_i, kept as constant parts and bearing blocks:
+    K_i = k + E kb_i E^T, D_i = c + Omega_i g + E db_i E^T, M = m, with E the columns ``dofs`` of the
+    identity (the bearings' DOF; 2 x 2 real blocks in the real form)."""
+
+    k: np.ndarray
+    c: np.ndarray
+    g: np.ndarray
+    m: np.ndarray
+    dofs: np.ndarray
+    kb: np.ndarray
+    db: np.ndarray
+    speeds: np.ndarray
+
+    def at(self, i: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """K, D, M at the i-th speed."""
+        k, d = self.k.copy(), self.c + self.speeds[i] * self.g
+        cross = np.ix_(self.dofs, self.dofs)
+        k[cross] += self.kb[i]
+        d[cross] += self.db[i]
+        return k, d, self.m
+
+
 def _snapped(s: np.ndarray) -> np.ndarray:
     """Roots whose real part is within roundoff of 0 get Re s = 0 exactly.
 
     The inverse form resolves 1/s to eps relative to the largest 1/s, so a
     root |s| times the lowest carries an error ~ eps |s|^2 / |s_min|: the bound
-    is |s| (MARGINAL + 100 eps |s| / |s_min|).
+    is |s| (MARGINAL + 100 eps |s| / |s_min|).  ``s`` is one set of roots or a stack of sets (last axis).
     """
     finite = np.isfinite(s)
     if not finite.any():
         return s
-    scale = np.abs(s) / np.abs(s[finite]).min()
+    scale = np.abs(s) / np.where(finite, np.abs(s), np.inf).min(axis=-1, keepdims=True)   # per row of roots
     bound = np.abs(s) * (MARGINAL + 100 * np.finfo(float).eps * scale)
     return np.where(finite & (np.abs(s.real) <= bound), 1j * s.imag, s)
 
@@ -116,11 +140,19 @@ def _mode(s: complex, fraction: float) -> DampedMode:
                       direction(fraction), bool(s.real <= 0))
 
 
-def _real_form(forward: np.ndarray, backward: np.ndarray) -> np.ndarray:
-    """The real matrix of q = [u; v] -> F z + B conj(z) (z = u + jv), as [Re; Im] of the result: the
-    2 x 2 real block of each entry (:func:`rotorsim.bearings.real_form`) laid out as [[uu, uv], [vu, vv]]."""
-    n = forward.shape[0]
-    return real_form(forward, backward).transpose(2, 0, 3, 1).reshape(2 * n, 2 * n)
+def null_vectors(pencil: np.ndarray, steps: int = 2) -> np.ndarray:
+    """Unit null vectors (..., n) of nearly singular matrices (..., n, n) by ``steps`` steps of inverse
+    iteration (each matrix is P(s) at a root s to rounding, so the first step already lands on its null
+    vector; a second removes the start's trace); one stacked LAPACK call per step."""
+    x = np.ones((*pencil.shape[:-1], 1), dtype=complex)
+    for _ in range(steps):
+        try:
+            x = np.linalg.solve(pencil, x)
+        except np.linalg.LinAlgError:   # an exact zero pivot at an exact root: step off it by rounding
+            pencil = pencil + 4 * np.finfo(float).eps * np.abs(pencil).max() * np.eye(pencil.shape[-1])
+            x = np.linalg.solve(pencil, x)
+        x /= np.linalg.norm(x, axis=-2, keepdims=True)
+    return x[..., 0]
 
 
 class _FirstOrder:
@@ -131,8 +163,14 @@ class _FirstOrder:
         g = sp.csr_array(model.G)
         self.m = sp.block_diag([model.M, model.M], format="csr") if doubled_form else sp.csr_array(model.M)
         self.g = sp.block_diag([g, -g], format="csr") if doubled_form else g
-        if dense:
-            self._dense = tuple(a.toarray() for a in (model.K, model.C, model.G, model.M))
+        if dense:   # the constant parts of :meth:`parts`, in the z form or in the real form of (z, conj z)
+            k, c, g, m = (a.toarray() for a in (model.K, model.C, model.G, model.M))
+            if doubled_form:
+                zero = np.zeros_like(m)
+                self._dense = tuple(np.block([[a, zero], [zero, a]]) for a in (k, c, m))
+                self._dense_g = np.block([[zero, g], [-g, zero]])   # the real form of -j G z
+            else:
+                self._dense, self._dense_g = (k + 0j, c + 0j, m), -1j * g
 
     def matrices(self, speed: float) -> tuple[sp.csr_array, sp.csr_array]:
         k_f, k_b, c_f, c_b = directional_matrices(self.model, speed, warn=False)
@@ -140,21 +178,27 @@ class _FirstOrder:
             return doubled(k_f, k_b), sp.csr_array(doubled(c_f, c_b) - 1j * speed * self.g)
         return k_f, sp.csr_array(c_f - 1j * speed * self.g)
 
-    def _dense_matrices(self, speed: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """K, D, M dense: complex z form, or for (z, conj z) its real form in q = [Re z; Im z]
-        (the same system under z = u + jv; real LAPACK is ~3x faster than complex)."""
-        k, c, g, m = self._dense
-        t = bearing_terms(self.model, speed, warn=False)
-        k_f, d_f = k + 0j, c - 1j * speed * g
-        k_f[t.dofs, t.dofs] += t.k_f
-        d_f[t.dofs, t.dofs] += t.c_f
+    def parts(self, speeds: np.ndarray) -> SpeedParts:
+        """The dense matrices at every speed of ``speeds`` as constant parts and bearing blocks:
+        complex z form, or for (z, conj z) its real form in q = [Re z; Im z] (the same system under
+        z = u + jv; real LAPACK is ~3x faster than complex)."""
+        k, c, m = self._dense
+        t = bearing_terms(self.model, speeds, warn=False)   # (speeds, bearings)
+        nb = len(t.dofs)
         if not self.doubled:
-            return k_f, d_f, m
-        k_b, d_b = np.zeros_like(k_f), np.zeros_like(d_f)
-        k_b[t.dofs, t.dofs] = t.k_b
-        d_b[t.dofs, t.dofs] = t.c_b
-        zero = np.zeros_like(m)
-        return _real_form(k_f, k_b), _real_form(d_f, d_b), np.block([[m, zero], [zero, m]])
+            eye = np.eye(nb)
+            return SpeedParts(k, c, self._dense_g, m, t.dofs, t.k_f[..., None] * eye, t.c_f[..., None] * eye, speeds)
+
+        def blocks(forward: np.ndarray, backward: np.ndarray) -> np.ndarray:   # (speeds, 2 nb, 2 nb)
+            out = np.zeros((len(speeds), nb, 2, nb, 2))
+            out[:, np.arange(nb), :, np.arange(nb), :] = real_form(forward, backward).transpose(1, 0, 2, 3)
+            return out.reshape(len(speeds), 2 * nb, 2 * nb)
+        return SpeedParts(k, c, self._dense_g, m, np.stack([t.dofs, len(m) // 2 + t.dofs], axis=1).ravel(),
+                          blocks(t.k_f, t.k_b), blocks(t.c_f, t.c_b), speeds)
+
+    def _dense_matrices(self, speed: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """K, D, M dense at one speed (:meth:`parts`)."""
+        return self.parts(np.array([speed])).at(0)
 
     def dense_roots(self, speed: float) -> tuple[np.ndarray, tuple[np.ndarray, np.ndarray, np.ndarray]]:
         """All roots, from the dense inverse form A^-1 B = [[-K^-1 D, -K^-1 M], [I, 0]] (eigenvalues 1/s),
@@ -176,20 +220,10 @@ class _FirstOrder:
 
     def dense_shapes(self, matrices: tuple[np.ndarray, np.ndarray, np.ndarray], s: np.ndarray) -> np.ndarray:
         """Shapes of the roots ``s`` as W = [Z_a; Z_b] (doubled) or Z (z form), one column per root:
-        the null vector of s^2 M + s D + K by two steps of inverse iteration (s is a root to
-        rounding, so the first step already lands on it; the second removes the start's trace)."""
+        the null vector of s^2 M + s D + K (:func:`null_vectors`)."""
         k, d, m = matrices
         root = np.asarray(s, dtype=complex)[:, None, None]
-        pencil = root * root * m + root * d + k            # one stacked LAPACK call per step
-        x = np.ones((len(root), k.shape[0], 1), dtype=complex)
-        for _ in range(2):
-            try:
-                x = np.linalg.solve(pencil, x)
-            except np.linalg.LinAlgError:   # an exact zero pivot at an exact root: step off it by rounding
-                pencil = pencil + 4 * np.finfo(float).eps * np.abs(pencil).max() * np.eye(k.shape[0])
-                x = np.linalg.solve(pencil, x)
-            x /= np.linalg.norm(x, axis=1, keepdims=True)
-        shapes = x[:, :, 0].T
+        shapes = null_vectors(root * root * m + root * d + k).T
         if self.doubled:   # q = [U; V]: z = U + jV forward part, backward part U - jV
             u, v = shapes[:len(shapes) // 2], shapes[len(shapes) // 2:]
             shapes = np.vstack([u + 1j * v, u - 1j * v])
@@ -226,7 +260,8 @@ def _modes(solver: _FirstOrder, s: np.ndarray, shapes, count: int) -> tuple[Damp
     return tuple(_mode(s[i], fractions[j]) for j, i in enumerate(order))
 
 
-def modal(model: Model, speeds, modes: int = 4, dense: bool | None = None) -> tuple[ModalResult, ...]:
+def modal(model: Model, speeds, modes: int = 4, dense: bool | None = None,
+          reduced: bool | None = None) -> tuple[ModalResult, ...]:
     """The ``modes`` lowest damped modes at each spin speed in ``speeds`` (rad/s).
 
     Parameters
@@ -239,6 +274,11 @@ def modal(model: Model, speeds, modes: int = 4, dense: bool | None = None) -> tu
     dense : bool, optional
         Force dense LAPACK (True) or sparse shift-invert (False); by
         default dense for models of at most :data:`DENSE_LIMIT` DOF.
+    reduced : bool, optional
+        On the dense path, solve all speeds from one residual-checked reduced basis
+        (:mod:`rotorsim.modal_reduced`; True) or each speed by itself (False); by default
+        reduced for sweeps of at least :data:`rotorsim.modal_reduced.MIN_SPEEDS` speeds.
+        Reduced, ``stable`` is that of the modes it checks (the asked ones and the guards).
     """
     speeds = np.atleast_1d(np.asarray(speeds, dtype=float))
     if modes < 1:
@@ -246,12 +286,19 @@ def modal(model: Model, speeds, modes: int = 4, dense: bool | None = None) -> tu
     if not np.all(np.isfinite(speeds)) or np.any(speeds < 0):
         raise InputError(f"speeds must be finite and >= 0, got {speeds.tolist()}")
     warn_outside_tables(model, speeds)
-    return _sweep(model, speeds, modes, dense)
+    return _sweep(model, speeds, modes, dense, reduced)
 
 
-def _sweep(model: Model, speeds: np.ndarray, modes: int, dense: bool | None) -> tuple[ModalResult, ...]:
+def _sweep(model: Model, speeds: np.ndarray, modes: int, dense: bool | None,
+           reduced: bool | None = False) -> tuple[ModalResult, ...]:
     dense = model.n_dof <= DENSE_LIMIT if dense is None else dense
     solver = _FirstOrder(model, doubled_form=not model.is_isotropic, dense=dense)
+    from . import modal_reduced  # here: it builds on this module
+    if reduced and not dense:
+        raise InputError(f"reduced = True needs the dense path (dense = True, or at most {DENSE_LIMIT} DOF), "
+                         f"got dense = False for {model.n_dof} DOF")
+    if dense and (len(speeds) >= modal_reduced.MIN_SPEEDS if reduced is None else reduced):
+        return modal_reduced.reduced_sweep(solver, speeds, modes).results
     return tuple(_at_speed(solver, float(w), modes, dense) for w in speeds)
 
 

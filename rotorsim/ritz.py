@@ -169,10 +169,10 @@ def _residuals(basis: _Basis, ratios: np.ndarray, theta: np.ndarray, y: np.ndarr
     return r / (np.abs(theta[:, :1]) * x)
 
 
-def _worst_of_runs(failing: np.ndarray, score: np.ndarray) -> list[int]:
-    """Index of the largest score in every run of consecutive failing entries, runs cut to RUN_CAP ratios."""
+def _worst_of_runs(failing: np.ndarray, score: np.ndarray, run_cap: float = RUN_CAP) -> list[int]:
+    """Index of the largest score in every run of consecutive failing entries, runs cut to ``run_cap`` of all."""
     edges = np.flatnonzero(np.diff(np.concatenate([[0], failing.astype(np.int8), [0]])))
-    cap = max(1, int(np.ceil(RUN_CAP * len(failing))))
+    cap = max(1, int(np.ceil(run_cap * len(failing))))
     pieces = [(a, min(a + cap, b)) for a, b in zip(edges[0::2], edges[1::2], strict=True) for a in range(a, b, cap)]
     return [int(a + np.argmax(score[a:b])) for a, b in pieces]
 

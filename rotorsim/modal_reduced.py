@@ -28,7 +28,7 @@ meet ``tol`` (:data:`RESIDUAL_TOL`), the guards :data:`GUARD_TOL`.  Speeds that 
 are enriched, the worst of each run of failing speeds, by Newton's direction
 P_i(s)^-1 P_i'(s) x of each failing root there (its real and imaginary parts join
 V), and redone.  A speed still failing after :data:`PASSES` enrichments, or once V
-has half the model's size, is solved by the dense path: no unchecked mode is
+has :data:`LARGEST` of the model's size, is solved by the dense path: no unchecked mode is
 returned.  The start is the undamped modes of sym(K) at the middle speed.
 docs/modal-reduced.md derives it and says what guards against a missed mode.
 """
@@ -55,6 +55,8 @@ PASSES = 6
 RUN_CAP = 0.5
 #: A new basis direction shorter than this after orthogonalization (relative) is dropped.
 DROP = 1e-8
+#: Largest basis, as a fraction of the model's N: beyond it the projected problem costs about as much as the dense one.
+LARGEST = 0.75
 #: Inverse-iteration steps for the projected vectors y (one lands on them; the residual check tells).
 STEPS = 1
 #: By default, sweeps of at least this many speeds take the reduced path (fewer: one dense solve each).
@@ -164,6 +166,7 @@ class _Sweep:
         fr -= (fr[:, :, p.dofs] @ self.woodbury[active].transpose(0, 2, 1)) @ self.flex[:, p.dofs].T
         a = np.abs(s)
         lowest = np.min(np.where(a > 0, a, np.inf), axis=1, keepdims=True)
+        lowest = np.where(np.isfinite(lowest), lowest, 0.0)   # no root at all there: rho 0, marked absent later
         return np.linalg.norm(fr, axis=2) * (lowest / np.where(a > 0, a, np.inf)) ** 2 / np.linalg.norm(x, axis=2)
 
     def enrich(self, basis: _Basis, i: int, s: np.ndarray, x: np.ndarray) -> int:
@@ -215,7 +218,7 @@ def reduced_sweep(solver: _FirstOrder, speeds: np.ndarray, modes: int, tol: floa
                            strict=True))
         residuals[active[good]] = eta[good]
         failing = ~good
-        if not failing.any() or round_ == passes or 2 * basis.v.shape[1] >= len(sweep.parts.m):
+        if not failing.any() or round_ == passes or basis.v.shape[1] >= LARGEST * len(sweep.parts.m):
             break
         grown = 0
         for j in _worst_of_runs(failing, worst, RUN_CAP):
@@ -224,7 +227,9 @@ def reduced_sweep(solver: _FirstOrder, speeds: np.ndarray, modes: int, tol: floa
             use = bad if bad.any() else present   # too few roots: the present ones' directions widen V
             if use.any():
                 grown += sweep.enrich(basis, int(active[j]), s[j][use], x[j][use])
-                enriched.append(float(speeds[active[j]]))
+            else:   # no whirling root at all: a Krylov step K^-1 M V of the inverse form widens V
+                grown += basis.add(sweep.flex @ (sweep.parts.m @ basis.v) + 0j)
+            enriched.append(float(speeds[active[j]]))
         active = active[failing]
         if not grown:
             break

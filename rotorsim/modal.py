@@ -160,10 +160,11 @@ class _FirstOrder:
 
     def __init__(self, model: Model, doubled_form: bool, dense: bool):
         self.model, self.doubled = model, doubled_form
-        g = sp.csr_array(model.G)
-        self.m = sp.block_diag([model.M, model.M], format="csr") if doubled_form else sp.csr_array(model.M)
-        self.g = sp.block_diag([g, -g], format="csr") if doubled_form else g
-        if dense:   # the constant parts of :meth:`parts`, in the z form or in the real form of (z, conj z)
+        if not dense:   # the sparse M and G of the z or the (z, conj z) system
+            g = sp.csr_array(model.G)
+            self.m = sp.block_diag([model.M, model.M], format="csr") if doubled_form else sp.csr_array(model.M)
+            self.g = sp.block_diag([g, -g], format="csr") if doubled_form else g
+        else:   # the constant parts of :meth:`parts`, in the z form or in the real form of (z, conj z)
             k, c, g, m = (a.toarray() for a in (model.K, model.C, model.G, model.M))
             if doubled_form:
                 zero = np.zeros_like(m)

@@ -199,17 +199,29 @@ def reduced_sweep(solver: _FirstOrder, speeds: np.ndarray, modes: int, tol: floa
                   passes: int = PASSES, start: np.ndarray | None = None) -> ReducedSweep:
     """The ``modes`` lowest damped modes at every speed by one reduced basis (module notes).
 
-    ``start`` replaces the starting basis (N, k) (for tests: a poor basis must be enriched).
+    ``start`` replaces the starting basis (N, k) (for tests: a poor basis must be enriched).  Without it,
+    the start is first checked and enriched at the speeds a first pass would pick (the middles of
+    the ``1 / RUN_CAP`` pieces of the sorted speeds): a pass over all speeds with the start alone
+    would fail nearly everywhere.
     """
     sweep = _Sweep(solver, speeds, modes, tol)
     basis = _Basis(sweep.parts, sweep.sign)
+    order, enriched = np.argsort(speeds, kind="stable"), []
     if start is None:
         sweep.start(basis)
+        pieces = int(np.ceil(1 / RUN_CAP))   # the speeds the first pass would enrich at, before any pass
+        probes = order[((np.arange(pieces) + 0.5) * len(order) / pieces).astype(int)]
+        s, x, eta = sweep.roots(basis, probes)
+        for j, i in enumerate(probes):
+            bad = np.isfinite(s[j]) & (eta[j] > tol)
+            if bad.any():
+                sweep.enrich(basis, int(i), s[j][bad], x[j][bad])
+                enriched.append(float(speeds[i]))
     else:
         basis.add(np.asarray(start, dtype=complex))
     results: dict[int, ModalResult] = {}
     residuals = np.full((len(speeds), modes + GUARD), np.nan)
-    active, enriched = np.argsort(speeds, kind="stable"), []
+    active = order
     limit = np.r_[np.full(modes, tol), np.full(GUARD, max(tol, GUARD_TOL))]
     for round_ in range(passes + 1):
         s, x, eta = sweep.roots(basis, active)

@@ -46,14 +46,17 @@ def paired(mine, reference):
 
 
 def assert_same_modes(mine, reference, frequency=1e-9, log_dec=1e-8):
+    """Frequency and log decrement (relative), forward fraction (1e-6), direction where the fraction is
+    not 1/2 to rounding (a straight-line whirl at rest on anisotropic bearings), stability."""
     for a, b in zip(mine, reference, strict=True):
         assert a.speed == b.speed and a.stable == b.stable
         assert len(a.modes) == len(b.modes)
         for m, r in paired(a.modes, b.modes):
             assert abs(m.frequency / r.frequency - 1) < frequency
             assert abs(m.log_dec - r.log_dec) <= log_dec * abs(r.log_dec) + 1e-12
-            assert m.direction == r.direction
             assert abs(m.forward_fraction - r.forward_fraction) < 1e-6
+            if abs(r.forward_fraction - 0.5) > 1e-6:   # a straight-line whirl (1/2) is "forward" by rounding
+                assert m.direction == r.direction
 
 
 @pytest.fixture(scope="module", params=["anisotropic", "isotropic", "damped"])
@@ -175,3 +178,18 @@ def test_reduced_needs_the_dense_path():
     """reduced=True with the sparse path forced is refused, naming the setting and the size."""
     with pytest.raises(InputError, match="reduced = True needs the dense path.*dense = False for 26 DOF"):
         modal(rotor_model("isotropic"), SPEEDS, 4, dense=False, reduced=True)
+
+
+@pytest.mark.parametrize("case_file", ["two-disc-anisotropic", "two-disc-cross-coupled"])
+@pytest.mark.parametrize("scheme", ["consistent", "lumped1"])
+def test_two_disc_rotors_and_a_singular_mass(case_file, scheme):
+    """Reduced vs the dense path on the two-disc bearing cases, 25 speeds 0..1500 rad/s (the cross-coupled
+    one has speed-dependent coefficients and loses stability inside the range, so `stable` changes), also
+    with the lumped1 scheme, whose mass matrix is singular (no rotary inertia): frequency 1e-9, log
+    decrement 1e-8, directions and stability."""
+    model = assemble(load_rotor(f"verification/cases/{case_file}.toml"), scheme)
+    speeds = np.linspace(0.0, 1500.0, 25)
+    dense = modal(model, speeds, 4, reduced=False)
+    assert_same_modes(modal(model, speeds, 4), dense)
+    if case_file == "two-disc-cross-coupled":
+        assert dense[0].stable and not dense[-1].stable

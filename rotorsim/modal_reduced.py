@@ -29,7 +29,8 @@ are enriched, the worst of each run of failing speeds, by Newton's direction
 P_i(s)^-1 P_i'(s) x of each failing root there (its real and imaginary parts join
 V), and redone.  A speed still failing after :data:`PASSES` enrichments, or once V
 has :data:`LARGEST` of the model's size, is solved by the dense path: no unchecked mode is
-returned.  The start is the undamped modes of sym(K) at the middle speed.
+returned.  The start is the undamped modes of sym(K) at the middle speed and the exact lowest
+modes (dense path) at the lowest and the highest speed.
 docs/modal-reduced.md derives it and says what guards against a missed mode.
 """
 from __future__ import annotations
@@ -129,6 +130,23 @@ class _Sweep:
         _, x = la.eigh(m, ((k + k.conj().T) / 2).real, subset_by_index=[n - count, n - 1], check_finite=False)
         basis.add(x)
 
+    def lowest(self, s: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """The ``want`` whirling roots of lowest |s| of each row (Im s > 0 for (z, conj z)), NaN where fewer,
+        and where they are present (as :func:`rotorsim.modal._modes` picks them)."""
+        whirl = np.isfinite(s) & (np.abs(s.imag) > 1e3 * np.finfo(float).eps * np.abs(s))
+        if self.solver.doubled:
+            whirl &= s.imag > 0
+        order = np.argsort(np.where(whirl, np.abs(s), np.inf), axis=1)[:, :self.want]
+        present = np.take_along_axis(whirl, order, axis=1)
+        return np.where(present, np.take_along_axis(s, order, axis=1), np.nan), present
+
+    def exact(self, basis: _Basis, i: int) -> None:
+        """The exact ``want`` lowest modes at speed i (the dense path's roots, their null vectors) join V."""
+        roots, (k, d, m) = self.solver.dense_roots(float(self.parts.speeds[i]))
+        s, present = self.lowest(_snapped(roots)[None])
+        root = s[0][present[0]][:, None, None]
+        basis.add(null_vectors(root * root * m + root * d + k).T)
+
     def roots(self, basis: _Basis, active: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """The ``want`` checked roots of lowest |s| at each active speed (NaN where fewer), their vectors
         x = V y (active, want, N) and their backward errors eta (inf where absent)."""
@@ -138,14 +156,7 @@ class _Sweep:
         top = -low
         bottom = np.broadcast_to(np.eye(p, 2 * p), top.shape)
         with np.errstate(divide="ignore"):
-            s = 1 / np.linalg.eigvals(np.concatenate([top, bottom], axis=1))
-        finite = np.isfinite(s)
-        whirl = finite & (np.abs(s.imag) > 1e3 * np.finfo(float).eps * np.abs(s))
-        if self.solver.doubled:
-            whirl &= s.imag > 0
-        order = np.argsort(np.where(whirl, np.abs(s), np.inf), axis=1)[:, :self.want]
-        present = np.take_along_axis(whirl, order, axis=1)
-        s = np.where(present, np.take_along_axis(s, order, axis=1), np.nan)
+            s, present = self.lowest(1 / np.linalg.eigvals(np.concatenate([top, bottom], axis=1)))
         if s.shape[1] < self.want:   # a basis smaller than the roots wanted
             pad = self.want - s.shape[1]
             s, present = np.pad(s, ((0, 0), (0, pad)), constant_values=np.nan), np.pad(present, ((0, 0), (0, pad)))
@@ -209,6 +220,8 @@ def reduced_sweep(solver: _FirstOrder, speeds: np.ndarray, modes: int, tol: floa
     order, enriched = np.argsort(speeds, kind="stable"), []
     if start is None:
         sweep.start(basis)
+        for i in {int(order[0]), int(order[-1])}:   # the complete lowest sets at both ends of the range
+            sweep.exact(basis, i)
         pieces = int(np.ceil(1 / RUN_CAP))   # the speeds the first pass would enrich at, before any pass
         probes = order[((np.arange(pieces) + 0.5) * len(order) / pieces).astype(int)]
         s, x, eta = sweep.roots(basis, probes)

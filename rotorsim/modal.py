@@ -244,12 +244,17 @@ class _FirstOrder:
         return 1 / mu, vec[:n]
 
 
+def candidates(s: np.ndarray, doubled: bool) -> np.ndarray:
+    """Which roots can be reported modes: finite and whirling (|Im s| above roundoff of |s|), and for the
+    (z, conj z) system the one of each conjugate pair with Im s > 0."""
+    whirl = np.isfinite(s) & (np.abs(s.imag) > 1e3 * np.finfo(float).eps * np.abs(s))
+    return whirl & (s.imag > 0) if doubled else whirl
+
+
 def _modes(solver: _FirstOrder, s: np.ndarray, shapes, count: int) -> tuple[DampedMode, ...]:
     """The ``count`` reported modes of the roots ``s``; ``shapes(indices)`` gives the shapes of those roots
     (needed for the direction of (z, conj z) modes only)."""
-    finite = np.isfinite(s)
-    whirl = finite & (np.abs(s.imag) > 1e3 * np.finfo(float).eps * np.abs(s))
-    pick = np.flatnonzero(whirl & (s.imag > 0)) if solver.doubled else np.flatnonzero(whirl)
+    pick = np.flatnonzero(candidates(s, solver.doubled))
     lowest = np.argsort(np.abs(s[pick]))[:count]           # the lowest natural frequencies |s| ...
     order = pick[lowest[np.argsort(np.abs(s[pick][lowest].imag), kind="stable")]]   # ... by damped frequency
     if solver.doubled:

@@ -40,7 +40,7 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.linalg as la
 
-from .modal import ModalResult, SpeedParts, _at_speed, _FirstOrder, _mode, _snapped, null_vectors
+from .modal import ModalResult, SpeedParts, _at_speed, _FirstOrder, _mode, _snapped, candidates, null_vectors
 from .ritz import _worst_of_runs
 from .synchronous import forward_fraction
 
@@ -67,7 +67,16 @@ MIN_SPEEDS = 4
 
 @dataclass(frozen=True, eq=False)
 class ReducedSweep:
-    """What the reduced path did: the results, the basis size, where it enriched and where it went dense."""
+    """What the reduced path did.
+
+    Attributes
+    ----------
+    results : one ModalResult per speed, in the order asked.
+    basis_size : p, the final basis's size.
+    enriched : the speeds where Newton (or Krylov) directions joined the basis, in order.
+    dense : the speeds left to the dense path (their residual check never passed).
+    residuals : (speeds, modes + GUARD) rho of the checked roots by |s| (NaN where the dense path answered).
+    """
 
     results: tuple[ModalResult, ...]
     basis_size: int
@@ -102,7 +111,7 @@ class _Basis:
         return int(keep.sum())
 
     def projected(self, active: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """V^T K_i V, V^T D_i V (stacked over the speeds ``active``) and V^T M V."""
+        """W^T K_i V, W^T D_i V (stacked over the speeds ``active``) and W^T M V, W = S V."""
         p, ve, le = self.parts, self.ve, self.le
         kr = self.kr + le.T @ p.kb[active] @ ve
         dr = self.cr + p.speeds[active, None, None] * self.gr + le.T @ p.db[active] @ ve
@@ -110,8 +119,10 @@ class _Basis:
 
 
 class _Sweep:
-    def __init__(self, solver: _FirstOrder, speeds: np.ndarray, modes: int, tol: float):
-        self.solver, self.modes, self.tol, self.want = solver, modes, tol, modes + GUARD
+    """One sweep's full matrices (as parts), its flexibility K_i^-1 and its projected roots and checks."""
+
+    def __init__(self, solver: _FirstOrder, speeds: np.ndarray, modes: int):
+        self.solver, self.modes, self.want = solver, modes, modes + GUARD
         self.parts = p = solver.parts(speeds)
         n = len(p.m)   # S = diag(I, -I) on q = [Re z; Im z] (the real form of conj), the identity on z
         self.sign = np.where(np.arange(n) < n // 2, 1.0, -1.0) if solver.doubled else np.ones(n)
@@ -133,9 +144,7 @@ class _Sweep:
     def lowest(self, s: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """The ``want`` whirling roots of lowest |s| of each row (Im s > 0 for (z, conj z)), NaN where fewer,
         and where they are present (as :func:`rotorsim.modal._modes` picks them)."""
-        whirl = np.isfinite(s) & (np.abs(s.imag) > 1e3 * np.finfo(float).eps * np.abs(s))
-        if self.solver.doubled:
-            whirl &= s.imag > 0
+        whirl = candidates(s, self.solver.doubled)
         order = np.argsort(np.where(whirl, np.abs(s), np.inf), axis=1)[:, :self.want]
         present = np.take_along_axis(whirl, order, axis=1)
         return np.where(present, np.take_along_axis(s, order, axis=1), np.nan), present
@@ -149,7 +158,7 @@ class _Sweep:
 
     def roots(self, basis: _Basis, active: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """The ``want`` checked roots of lowest |s| at each active speed (NaN where fewer), their vectors
-        x = V y (active, want, N) and their backward errors eta (inf where absent)."""
+        x = V y (active, want, N) and their residuals rho (inf where absent)."""
         kr, dr, mr = basis.projected(active)
         p = kr.shape[-1]
         low = np.linalg.solve(kr, np.concatenate([dr, np.broadcast_to(mr, dr.shape)], axis=2))
@@ -163,8 +172,8 @@ class _Sweep:
         root = np.where(present, s, 0)[:, :, None, None]
         y = null_vectors(root * root * mr + root * dr[:, None] + kr[:, None], STEPS)           # (active, want, p)
         x = y @ basis.v.T
-        eta = self.residuals(basis, active, np.where(present, s, 0), y, x)
-        return s, x, np.where(present, eta, np.inf)
+        rho = self.residuals(basis, active, np.where(present, s, 0), y, x)
+        return s, x, np.where(present, rho, np.inf)
 
     def residuals(self, basis: _Basis, active, s, y, x) -> np.ndarray:
         """rho = ||K_i^-1 P_i(s) x|| |s_1|^2 / (|s|^2 ||x||) of every pair (s, x = V y), s_1 the lowest root there:
@@ -215,7 +224,7 @@ def reduced_sweep(solver: _FirstOrder, speeds: np.ndarray, modes: int, tol: floa
     the ``1 / RUN_CAP`` pieces of the sorted speeds): a pass over all speeds with the start alone
     would fail nearly everywhere.
     """
-    sweep = _Sweep(solver, speeds, modes, tol)
+    sweep = _Sweep(solver, speeds, modes)
     basis = _Basis(sweep.parts, sweep.sign)
     order, enriched = np.argsort(speeds, kind="stable"), []
     if start is None:
@@ -224,9 +233,9 @@ def reduced_sweep(solver: _FirstOrder, speeds: np.ndarray, modes: int, tol: floa
             sweep.exact(basis, i)
         pieces = int(np.ceil(1 / RUN_CAP))   # the speeds the first pass would enrich at, before any pass
         probes = order[((np.arange(pieces) + 0.5) * len(order) / pieces).astype(int)]
-        s, x, eta = sweep.roots(basis, probes)
+        s, x, rho = sweep.roots(basis, probes)
         for j, i in enumerate(probes):
-            bad = np.isfinite(s[j]) & (eta[j] > tol)
+            bad = np.isfinite(s[j]) & (rho[j] > tol)
             if bad.any():
                 sweep.enrich(basis, int(i), s[j][bad], x[j][bad])
                 enriched.append(float(speeds[i]))
@@ -237,19 +246,19 @@ def reduced_sweep(solver: _FirstOrder, speeds: np.ndarray, modes: int, tol: floa
     active = order
     limit = np.r_[np.full(modes, tol), np.full(GUARD, max(tol, GUARD_TOL))]
     for round_ in range(passes + 1):
-        s, x, eta = sweep.roots(basis, active)
-        worst = (eta / limit).max(axis=1)
+        s, x, rho = sweep.roots(basis, active)
+        worst = (rho / limit).max(axis=1)
         good = worst <= 1
         results.update(zip(active[good].tolist(), sweep.results(speeds[active[good]], s[good], x[good]),
                            strict=True))
-        residuals[active[good]] = eta[good]
+        residuals[active[good]] = rho[good]
         failing = ~good
         if not failing.any() or round_ == passes or basis.v.shape[1] >= LARGEST * len(sweep.parts.m):
             break
         grown = 0
         for j in _worst_of_runs(failing, worst, RUN_CAP):
             present = np.isfinite(s[j])
-            bad = present & (eta[j] > limit)
+            bad = present & (rho[j] > limit)
             use = bad if bad.any() else present   # too few roots: the present ones' directions widen V
             if use.any():
                 grown += sweep.enrich(basis, int(active[j]), s[j][use], x[j][use])

@@ -44,7 +44,7 @@ from .modal import ModalResult, SpeedParts, _at_speed, _FirstOrder, _mode, _snap
 from .ritz import _worst_of_runs
 from .synchronous import forward_fraction
 
-#: Largest rho of an asked root accepted (docs/modal-reduced.md: it keeps log decrements to ~1e-10 of the dense path's).
+#: Largest rho of an asked root accepted (docs/modal-reduced.md: log decrements within ~2e-10 of the dense path's).
 RESIDUAL_TOL = 1e-8
 #: Projected roots beyond the asked ones that must pass the residual check too (the guard against a missed mode).
 GUARD = 2

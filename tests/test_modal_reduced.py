@@ -193,3 +193,17 @@ def test_two_disc_rotors_and_a_singular_mass(case_file, scheme):
     assert_same_modes(modal(model, speeds, 4), dense)
     if case_file == "two-disc-cross-coupled":
         assert dense[0].stable and not dense[-1].stable
+
+
+def test_undamped_rotor_is_marginal_and_speeds_keep_their_order():
+    """An undamped rotor (Example 2, pinned) has Re s = 0 exactly after the roundoff snap: every reduced
+    mode has log decrement 0 and is stable, like the dense path; speeds unsorted and repeated come
+    back in the order asked, each with the dense path's modes (two-disc anisotropic case)."""
+    undamped = assemble(load_rotor(EX2))
+    speeds = np.linspace(0.0, 3000.0, 12)
+    reduced = modal(undamped, speeds, 4)
+    assert all(m.log_dec == 0.0 and m.stable for r in reduced for m in r.modes)
+    assert_same_modes(reduced, modal(undamped, speeds, 4, reduced=False))
+    model = assemble(load_rotor("verification/cases/two-disc-anisotropic.toml"))
+    asked = [1500.0, 0.0, 1500.0, 700.0, 10.0, 1200.0]
+    assert_same_modes(modal(model, asked, 4), modal(model, asked, 4, reduced=False))

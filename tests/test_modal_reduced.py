@@ -207,3 +207,13 @@ def test_undamped_rotor_is_marginal_and_speeds_keep_their_order():
     model = assemble(load_rotor("verification/cases/two-disc-anisotropic.toml"))
     asked = [1500.0, 0.0, 1500.0, 700.0, 10.0, 1200.0]
     assert_same_modes(modal(model, asked, 4), modal(model, asked, 4, reduced=False))
+
+
+def test_symmetric_cross_terms():
+    """Bearings with symmetric cross terms (kxy + kyx != 0, cxy = cyx != 0), where P^T = S P S no longer
+    holds and the test basis S V is only near the left eigenvectors: still the dense path's modes at the
+    50 speeds (frequency 1e-9, log decrement 1e-8)."""
+    rotor = load_rotor(EX2)
+    table = BearingTable(kxx=2e6, kyy=1e6, kxy=3e5, kyx=1e5, cxx=100.0, cyy=50.0, cxy=20.0, cyx=20.0)
+    model = assemble(replace(rotor, supports=tuple(Support(s.at, "bearing", bearing=table) for s in rotor.supports)))
+    assert_same_modes(modal(model, SPEEDS, 4), modal(model, SPEEDS, 4, reduced=False))

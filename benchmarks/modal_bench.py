@@ -9,9 +9,9 @@ gyroscopics).  Each figure is the median of REPEATS runs in this process, from t
 model to the modes (4 per speed), with BLAS held to one thread for both tools (their faster
 setting on a shared 2-core machine):
 
-- rotorsim ``modal(model, SPEEDS, 4)``: the default (at this size and number of speeds the reduced
-  basis of ``rotorsim.modal_reduced``, residual-checked on the full matrices), the dense path one
-  speed at a time (``reduced=False``) and sparse shift-invert;
+- rotorsim ``modal(model, SPEEDS, 4)``: the default, the dense path one speed at a time; the
+  reduced basis of ``rotorsim.modal_reduced`` (``reduced=True``, residual-checked on the full
+  matrices); and sparse shift-invert;
 - ROSS (``ross-rotordynamics>=3.1``, Python >= 3.13; see the README's Performance section) when
   importable: ``run_modal(speed, num_modes=16)`` at each of the 50 speeds on a fresh rotor
   (ROSS caches ``run_modal`` per rotor object; ``campbell_bench.ross_rotor``) built outside the
@@ -83,24 +83,24 @@ def main() -> None:
     print(f"modal: {len(SPEEDS)} speeds 0..{SPEEDS[-1]:.0f} rad/s, {MODES} modes, Example 2's shaft on two "
           f"bearings; median of {REPEATS} (ROSS {ROSS_REPEATS}), BLAS one thread")
     print(f"machine: {machine('' if isinstance(rs, str) else rs.__version__)}")
-    print(f"{'bearings':40s} {'DOF':>4s} {'default ms':>10s} {'ms/speed':>9s} {'dense ms':>9s} {'sparse ms':>10s} "
-          f"{'ROSS ms':>9s} {'x ROSS':>7s} {'dense x':>8s}  same rotor (top speed, max relative difference)")
+    print(f"{'bearings':40s} {'DOF':>4s} {'reduced ms':>10s} {'ms/speed':>9s} {'dense ms':>9s} {'sparse ms':>10s} "
+          f"{'ROSS ms':>9s} {'red. x':>7s} {'dense x':>8s}  same rotor (top speed, max relative difference)")
     with threadpool_limits(limits=1, user_api="blas"):
         for label, table in BEARINGS.items():
             bearing_rotor = replace(rotor, supports=tuple(Support(s.at, "bearing", bearing=table)
                                                           for s in rotor.supports))
             model = rotorsim.assemble(bearing_rotor)
-            default = median_s(lambda m=model: rotorsim.modal(m, SPEEDS, MODES), REPEATS)
-            dense = median_s(lambda m=model: rotorsim.modal(m, SPEEDS, MODES, reduced=False), REPEATS)
+            reduced = median_s(lambda m=model: rotorsim.modal(m, SPEEDS, MODES, reduced=True), REPEATS)
+            dense = median_s(lambda m=model: rotorsim.modal(m, SPEEDS, MODES), REPEATS)
             sparse = median_s(lambda m=model: rotorsim.modal(m, SPEEDS, MODES, dense=False), REPEATS)
-            row = (f"{label:40s} {model.n_dof:4d} {1e3 * default:10.1f} {1e3 * default / len(SPEEDS):9.2f} "
+            row = (f"{label:40s} {model.n_dof:4d} {1e3 * reduced:10.1f} {1e3 * reduced / len(SPEEDS):9.2f} "
                    f"{1e3 * dense:9.1f} {1e3 * sparse:10.1f}")
             if isinstance(rs, str):
                 print(f"{row} {'-':>9s} {'-':>7s} {'-':>8s}  ROSS not importable ({rs})")
                 continue
             t_ross, top = ross_modal(rs, bearing_rotor)
-            mine = rotorsim.modal(model, SPEEDS, MODES)[-1]   # the default (reduced) path's top speed
-            print(f"{row} {1e3 * t_ross:9.0f} {t_ross / default:7.1f} {t_ross / dense:8.1f}  "
+            mine = rotorsim.modal(model, SPEEDS, MODES, reduced=True)[-1]   # the reduced path's top speed
+            print(f"{row} {1e3 * t_ross:9.0f} {t_ross / reduced:7.1f} {t_ross / dense:8.1f}  "
                   f"{same_rotor(mine, top)}")
     print("issue 14: the bearing rotor's modal at 50 speeds >= 100x ROSS run_modal")
 

@@ -267,7 +267,7 @@ def _modes(solver: _FirstOrder, s: np.ndarray, shapes, count: int) -> tuple[Damp
 
 
 def modal(model: Model, speeds, modes: int = 4, dense: bool | None = None,
-          reduced: bool | None = None) -> tuple[ModalResult, ...]:
+          reduced: bool = False) -> tuple[ModalResult, ...]:
     """The ``modes`` lowest damped modes at each spin speed in ``speeds`` (rad/s).
 
     Parameters
@@ -282,9 +282,11 @@ def modal(model: Model, speeds, modes: int = 4, dense: bool | None = None,
         default dense for models of at most :data:`DENSE_LIMIT` DOF.
     reduced : bool, optional
         On the dense path, solve all speeds from one residual-checked reduced basis
-        (:mod:`rotorsim.modal_reduced`; True) or each speed by itself (False); by default
-        reduced for sweeps of at least :data:`rotorsim.modal_reduced.MIN_SPEEDS` speeds.
-        Reduced, ``stable`` is that of the modes it checks (the asked ones and the guards).
+        (:mod:`rotorsim.modal_reduced`; True: 3-4x faster on sweeps of 50 speeds) instead of
+        each speed by itself (False, the default: every root of the whole problem at every
+        speed).  Reduced, ``stable`` is that of the modes it checks (the asked ones and the
+        guards), and a mode the basis never held is not guaranteed found
+        (docs/modal-reduced.md), which is why it is not the default.
     """
     speeds = np.atleast_1d(np.asarray(speeds, dtype=float))
     if modes < 1:
@@ -296,14 +298,14 @@ def modal(model: Model, speeds, modes: int = 4, dense: bool | None = None,
 
 
 def _sweep(model: Model, speeds: np.ndarray, modes: int, dense: bool | None,
-           reduced: bool | None = False) -> tuple[ModalResult, ...]:
+           reduced: bool = False) -> tuple[ModalResult, ...]:
     dense = model.n_dof <= DENSE_LIMIT if dense is None else dense
     solver = _FirstOrder(model, doubled_form=not model.is_isotropic, dense=dense)
-    from . import modal_reduced  # here: it builds on this module
     if reduced and not dense:
         raise InputError(f"reduced = True needs the dense path (dense = True, or at most {DENSE_LIMIT} DOF), "
                          f"got dense = False for {model.n_dof} DOF")
-    if dense and (len(speeds) >= modal_reduced.MIN_SPEEDS if reduced is None else reduced):
+    if reduced:
+        from . import modal_reduced  # here: it builds on this module
         return modal_reduced.reduced_sweep(solver, speeds, modes).results
     return tuple(_at_speed(solver, float(w), modes, dense) for w in speeds)
 

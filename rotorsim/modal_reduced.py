@@ -60,9 +60,6 @@ DROP = 1e-8
 LARGEST = 0.75
 #: Inverse-iteration steps for the projected vectors y (one lands on them; the residual check tells).
 STEPS = 1
-#: By default, sweeps of at least this many speeds take the reduced path (fewer: one dense solve each; measured
-#: on the benchmark rotors, reduced is faster from 4 speeds: 23 against 51 ms and 18 against 26 ms, at 2 not always).
-MIN_SPEEDS = 4
 
 
 @dataclass(frozen=True, eq=False)

@@ -10,6 +10,7 @@ shaft on anisotropic cross-coupled and on isotropic cross-coupled bearings) and 
 (Rayleigh damping, pinned ends).  Tolerances: 1e-9 relative on frequency, 1e-8 relative on log
 decrement (docs/modal-reduced.md: the residual tolerance 1e-8 keeps them ~1e-10).
 """
+import json
 from dataclasses import replace
 
 import numpy as np
@@ -18,6 +19,7 @@ import scipy.linalg as la
 
 from rotorsim import modal_reduced
 from rotorsim.assembly import assemble, directional_matrices
+from rotorsim.cli import main
 from rotorsim.errors import InputError
 from rotorsim.io import load_rotor
 from rotorsim.modal import _FirstOrder, modal
@@ -78,15 +80,23 @@ def test_reduced_matches_dense_at_50_speeds(case):
     assert sweep.basis_size < modal_reduced.LARGEST * solver.parts(SPEEDS[:1]).m.shape[0]   # a real reduction
 
 
-def test_default_is_reduced_for_sweeps(case):
-    """modal's default on a sweep of >= MIN_SPEEDS speeds is the reduced path (same objects' values as
-    reduced=True); a single speed stays dense (identical to reduced=False)."""
+def test_default_is_per_speed(case):
+    """modal's default is the per-speed dense path (identical to reduced=False, the fixture's), the
+    reduced basis only when asked."""
     model, dense = case
     default = modal(model, SPEEDS, 4)
-    assert [m.eigenvalue for r in default for m in r.modes] == \
-        [m.eigenvalue for r in modal(model, SPEEDS, 4, reduced=True) for m in r.modes]
-    one = modal(model, SPEEDS[7:8], 4)
-    assert [m.eigenvalue for m in one[0].modes] == [m.eigenvalue for m in dense[7].modes]
+    assert [m.eigenvalue for r in default for m in r.modes] == [m.eigenvalue for r in dense for m in r.modes]
+
+
+def test_cli_reduced_flag(capsys):
+    """``rotorsim modal --reduced`` is modal(..., reduced=True): its JSON frequencies and log decrements
+    equal the library's to the 17 digits JSON keeps, on the damped Example 2."""
+    path = "verification/cases/ganguly2016-ex2-damped.toml"
+    assert main(["modal", path, "--sweep", "0", "3000", "20", "--modes", "4", "--reduced", "--json"]) == 0
+    got = json.loads(capsys.readouterr().out)["speeds"]
+    want = modal(assemble(load_rotor(path)), np.linspace(0.0, 3000.0, 20), 4, reduced=True)
+    assert [(m["frequency"], m["log_dec"]) for r in got for m in r["modes"]] == \
+        [(m.frequency, m.log_dec) for r in want for m in r.modes]
 
 
 def independent_modes(model, speed: float, count: int):

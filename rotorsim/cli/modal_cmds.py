@@ -15,6 +15,9 @@ def register(sub) -> None:
     speeds.add_argument("--sweep", type=finite_float, nargs=3, metavar=("FROM", "TO", "POINTS"),
                         help="POINTS equally spaced spin speeds from FROM to TO (rad/s)")
     p.add_argument("--out", metavar="FILE.png", help="also draw the Campbell diagram marked by log decrement")
+    p.add_argument("--reduced", action="store_true",
+                   help="solve all speeds from one residual-checked reduced basis: 3-4x faster on long sweeps; "
+                        "only the modes it checks count for stability (docs/modal-reduced.md)")
     p.set_defaults(run=run_modal)
 
 
@@ -79,7 +82,7 @@ def run_modal(args) -> int:
     check_modes(args, model)
     speeds = _speeds(args)
     out = writable_target("--out", args.out, (".png", ".pdf", ".svg")) if args.out else None
-    results = modal(model, speeds, args.modes)
+    results = modal(model, speeds, args.modes, reduced=args.reduced)
     if out is not None:
         _draw(results, model, out)
     if args.json:

@@ -100,10 +100,6 @@ def small_calls():
     return threadpool_limits(limits=1, user_api="blas")
 
 
-def _revcumsum(v: np.ndarray) -> np.ndarray:
-    return np.cumsum(v[::-1], axis=0)[::-1]
-
-
 class Flexibility:
     """K^-1 and K of a model through its stiffness root, for vectors or blocks of them.
 
@@ -125,62 +121,91 @@ class Flexibility:
     """
 
     def __init__(self, root: StiffnessRoot):
-        self._half_l, self._inv_a, self._inv_2s = root.l / 2, 1 / root.a, 1 / (2 * root.s)
+        self._half_l = root.l / 2
+        self._inv_a2, self._inv_4s2 = 1 / root.a**2, 1 / (2 * root.s) ** 2
         self._x = np.concatenate([[0.0], np.cumsum(root.l)])
         self.n_dof, self._free = len(root.free), root.free
+        # The free DOF as slices of all DOF (runs between the pinned ones): copies, not fancy indexing.
+        breaks = np.flatnonzero(np.diff(root.free) != 1) + 1
+        self._runs = [(slice(f[0], f[-1] + 1), slice(a, a + len(f)))
+                      for f, a in zip(np.split(root.free, breaks), np.concatenate([[0], breaks]), strict=True)]
+        self._fixed = np.setdiff1d(np.arange(2 * (len(root.l) + 1)), root.free)
         self._nodes, pinned = root.support_nodes, np.isinf(root.support_k)
         self._scale = np.sqrt(np.where(pinned, 1.0, root.support_k))
         ns = len(self._nodes)
         # Unknowns: a (scaled) reaction per support, then the rigid shift and tilt.  Rows: each
         # support's compatibility (pinned: z = 0; spring: sqrt(k) z = its reaction), then the
-        # force and moment balance of the rigid motions.  _hz, _hpsi: clamped-left response to
-        # each unit reaction.
-        loads = np.zeros((len(self._x), ns))
-        loads[self._nodes, np.arange(ns)] = self._scale
-        self._hz, self._hpsi = self._kinematics(*self._equilibrium(loads, np.zeros_like(loads)))
+        # force and moment balance of the rigid motions.  _hz, _hpsi (supports, n_nodes):
+        # clamped-left response to each unit reaction.
+        loads = np.zeros((ns, len(self._x)))
+        loads[np.arange(ns), self._nodes] = self._scale
+        self._hz, self._hpsi = loads, np.zeros_like(loads)
+        self._clamped(self._hz, self._hpsi, np.empty((2, *loads.shape)))
         rigid = self._scale[:, None] * np.stack([np.ones(ns), self._x[self._nodes]], axis=1)
-        system = np.block([[np.diag(np.where(pinned, 0.0, 1.0)) + self._scale[:, None] * self._hz[self._nodes],
+        system = np.block([[np.diag(np.where(pinned, 0.0, 1.0)) + self._scale[:, None] * self._hz[:, self._nodes].T,
                             -rigid], [rigid.T, np.zeros((2, 2))]])
         self._system = la.inv(system)   # (supports + 2) square: a product per solve beats a LU call
         self._root = root
         spring = np.isfinite(root.support_k)
         self._spring_nodes, self._sqrt_k = root.support_nodes[spring], np.sqrt(root.support_k[spring])
 
-    def _kinematics(self, w1: np.ndarray, w2: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """Nodal z, psi from element rows w with z_0 = psi_0 = 0 (shape (n_nodes, k))."""
-        psi = np.zeros((len(self._x), w1.shape[1]))
-        np.cumsum(w1 * self._inv_a[:, None], axis=0, out=psi[1:])
-        dz = self._half_l[:, None] * (psi[:-1] + psi[1:]) - w2 * self._inv_2s[:, None]
-        z = np.zeros_like(psi)
-        np.cumsum(dz, axis=0, out=z[1:])
-        return z, psi
+    def _clamped(self, fz: np.ndarray, fpsi: np.ndarray, work: np.ndarray) -> None:
+        """Nodal loads (k, n_nodes) in place to z, psi of the shaft clamped at its left end.
 
-    def _equilibrium(self, fz: np.ndarray, fpsi: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """The transpose of :meth:`_kinematics`: element rows from nodal loads."""
-        dz = _revcumsum(fz[1:])
-        arm = self._half_l[:, None] * dz
-        m = fpsi.copy()
-        m[:-1] += arm
-        m[1:] += arm
-        return _revcumsum(m[1:]) * self._inv_a[:, None], -dz * self._inv_2s[:, None]
+        R^T w = f (equilibrium: shear and moment of each element, sums from the right end), then
+        R y = w (kinematics: slope and deflection, sums from the left end), the two products of
+        each element's 1/a and 1/(2 s) taken as one factor.  One load case per row (numpy's
+        cumulative sums along rows are twice as fast as down columns) and no temporaries:
+        ``work`` is two (k, n_nodes) scratch arrays (fresh pages cost as much as the sums).
+        """
+        shear, moment = work[0, :, 1:], work[1, :, 1:]
+        np.cumsum(fz[:, :0:-1], axis=1, out=shear[:, ::-1])
+        np.multiply(shear, self._half_l, out=moment)
+        fpsi[:, :-1] += moment
+        fpsi[:, 1:] += moment
+        np.cumsum(fpsi[:, :0:-1], axis=1, out=moment[:, ::-1])
+        moment *= self._inv_a2
+        fpsi[:, 0] = 0.0
+        np.cumsum(moment, axis=1, out=fpsi[:, 1:])      # psi
+        np.add(fpsi[:, :-1], fpsi[:, 1:], out=moment)
+        moment *= self._half_l
+        shear *= self._inv_4s2
+        moment += shear
+        fz[:, 0] = 0.0
+        np.cumsum(moment, axis=1, out=fz[:, 1:])        # z
 
     def solve(self, b: np.ndarray) -> np.ndarray:
-        """K^-1 b for b of shape (n_dof,) or (n_dof, k)."""
-        full = np.zeros((2 * len(self._x), b.size // self.n_dof))
-        full[self._free] = b.reshape(self.n_dof, -1)
-        fz, fpsi = full[0::2], full[1::2]
-        z, psi = self._kinematics(*self._equilibrium(fz, fpsi))
+        """K^-1 b for b of shape (n_dof,) or (n_dof, k); fastest for Fortran-ordered blocks.
+
+        Internally one load case per row, (k, 2 n_nodes) with z and psi interleaved: numpy's
+        cumulative sums run twice as fast along rows as down columns, and a Fortran-ordered block
+        is that layout already (the result is Fortran-ordered too).
+        """
+        nodes, k = len(self._x), b.size // self.n_dof
+        rows = b.reshape(self.n_dof, k).T
+        full = np.empty((k, 2 * nodes))
+        full[:, self._fixed] = 0.0
+        for to, at in self._runs:
+            full[:, to] = rows[:, at]
+        z, psi = full[:, 0::2], full[:, 1::2]
+        work = np.empty((2, k, nodes))
         # Element-wise sums, no BLAS: tiny threaded products stall when the cores are busy.
-        rhs = np.concatenate([self._scale[:, None] * z[self._nodes], fz.sum(axis=0, keepdims=True),
-                              (self._x[:, None] * fz).sum(axis=0, keepdims=True) + fpsi.sum(axis=0, keepdims=True)])
+        rhs = np.empty((len(self._nodes) + 2, k))
+        rhs[-2] = z.sum(axis=1)
+        rhs[-1] = np.einsum("kn,n->k", z, self._x) + psi.sum(axis=1)
+        self._clamped(z, psi, work)
+        rhs[:-2] = self._scale[:, None] * z[:, self._nodes].T
         sol = (self._system[:, :, None] * rhs[None]).sum(axis=1)
-        z += sol[-2] + self._x[:, None] * sol[-1]
-        psi += sol[-1]
+        z += sol[-2][:, None]
+        z += np.multiply.outer(sol[-1], self._x, out=work[0])
+        psi += sol[-1][:, None]
         for j, reaction in enumerate(sol[:-2]):
-            z -= self._hz[:, j:j + 1] * reaction
-            psi -= self._hpsi[:, j:j + 1] * reaction
-        full[0::2], full[1::2] = z, psi
-        return full[self._free].reshape(b.shape)
+            z -= np.multiply.outer(reaction, self._hz[j], out=work[0])
+            psi -= np.multiply.outer(reaction, self._hpsi[j], out=work[0])
+        out = np.empty((k, self.n_dof))
+        for to, at in self._runs:
+            out[:, at] = full[:, to]
+        return out.T if b.ndim > 1 else out[0]
 
     def root(self, y: np.ndarray) -> np.ndarray:
         """R y (the rows of :class:`~rotorsim.assembly.StiffnessRoot`) for y of shape (n_dof,) or (n_dof, k)."""

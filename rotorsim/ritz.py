@@ -54,6 +54,8 @@ KRYLOV_STEPS = 3
 RUN_CAP = 0.25
 #: A new basis direction shorter than this (K-norm, relative) after orthogonalization is dropped.
 DROP = 1e-6
+#: Rows per block of the residual triangle's QR factorization (at least 8 columns' worth).
+TSQR_ROWS = 1000
 
 
 class Flexibility(Protocol):
@@ -99,55 +101,95 @@ class _Basis:
     use the one operator F, and rounding noise in z is smoothed by F
     instead of amplified by K.  V is orthonormalised in the Euclidean sense,
     where dropping a nearly dependent direction needs no K, then remade
-    as F Z, which moves it by the rounding of those steps only.
+    as F Z, which moves it by the rounding of those steps only.  V, Z,
+    W = F M V and U = F G V are column blocks of one Fortran-ordered store
+    that doubles when full (F's fast layout, no copy of the basis per step).
     """
 
     def __init__(self, M: sp.sparray, G: sp.sparray, flex: Flexibility):
         self._m, self._g, self._f = M, G, flex
-        n = M.shape[0]
-        self.v, self.z = np.zeros((n, 0)), np.zeros((n, 0))
+        self._store = np.empty((4, M.shape[0], 0), order="F")
+        self.p = 0
         self.mr, self.gr, self.kr, self.gram = (np.zeros((0, 0)) for _ in range(4))
-        self._w, self._u = np.zeros((n, 0)), np.zeros((n, 0))
 
-    def _project_out(self, v: np.ndarray, z: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        for _ in range(2):   # classical Gram-Schmidt, twice
-            c = self._coefficients(v)
-            v, z = v - self.v @ c, z - self.z @ c
-        return v, z
+    @property
+    def v(self) -> np.ndarray:
+        return self._store[0, :, :self.p]
+
+    @property
+    def z(self) -> np.ndarray:
+        return self._store[1, :, :self.p]
 
     def _coefficients(self, v: np.ndarray) -> np.ndarray:
         """Least-squares coefficients of v in the basis (V^T V is the identity to the rounding v = F z left)."""
-        return np.linalg.solve(self.gram, self.v.T @ v) if len(self.gram) else np.zeros((0, v.shape[1]))
+        return np.linalg.solve(self.gram, self.v.T @ v) if self.p else np.zeros((0, v.shape[1]))
 
     def add(self, x: np.ndarray, n: float) -> int:
         """Join the directions of the modes ``x`` (n_dof, k) at ratio ``n``; returns how many joined."""
-        z = self._m @ x - n * (self._g @ x)    # = lambda K x for exact modes
-        v = self._f.solve(z)
+        z0 = np.asfortranarray(self._m @ x - n * (self._g @ x))    # = lambda K x for exact modes
+        v = self._f.solve(z0)
         scale = np.linalg.norm(v, axis=0)
-        v, z = self._project_out(v / scale, z / scale)
-        _, sigma, right_t = np.linalg.svd(v, full_matrices=False)
-        keep = sigma > DROP
-        turn = right_t[keep].T / sigma[keep]
-        v, z = v @ turn, z @ turn
-        c = self._coefficients(v)   # normalised directions carry rounding of order eps / sigma: once more
-        v, tri = np.linalg.qr(v - self.v @ c)
-        z = la.solve_triangular(tri, (z - self.z @ c).T, trans="T", lower=False).T
+        v /= scale
+        z0 /= scale
+        c = np.zeros((self.p, v.shape[1]))
+        for _ in range(2):   # classical Gram-Schmidt, twice (z follows v at the end, in one product)
+            step = self._coefficients(v)
+            v -= self.v @ step
+            c += step
+        # Nearly dependent directions: eigen-decomposition of v's Gram matrix (its singular values
+        # squared; only sigma > DROP = 1e-6 is kept, far above the Gram matrix's rounding, 1e-16).
+        sigma2, right = np.linalg.eigh(v.T @ v)
+        keep = sigma2 > DROP**2
+        turn = right[:, keep] / np.sqrt(sigma2[keep])
+        v = v @ turn
+        c3 = self._coefficients(v)   # normalised directions carry rounding of order eps / sigma: once more
+        v -= self.v @ c3
+        # v is orthonormal to ~eps / sigma^2 <= 1e-4 now: Cholesky of its Gram matrix is the QR triangle.
+        tri = la.cholesky(v.T @ v, lower=False)
+        into = la.solve_triangular(tri, np.eye(len(tri)), lower=False)
+        z = z0 @ (turn @ into) - self.z @ ((c @ turn + c3) @ into)
         v = self._f.solve(z)   # v = F z again: the rounding of the steps above, divided by sigma, is gone
         mv, gv = self._m @ v, self._g @ v
         self.mr = _bordered(self.mr, self.v.T @ mv, v.T @ mv)
         self.gr = _bordered(self.gr, self.v.T @ gv, v.T @ gv)
         self.kr = _bordered(self.kr, (self.v.T @ z + self.z.T @ v) / 2, v.T @ z)
         self.gram = _bordered(self.gram, self.v.T @ v, v.T @ v)
-        self.v, self.z = np.hstack([self.v, v]), np.hstack([self.z, z])
-        self._w, self._u = np.hstack([self._w, self._f.solve(mv)]), np.hstack([self._u, self._f.solve(gv)])
-        return int(keep.sum())
+        k = v.shape[1]
+        wu = self._f.solve(np.concatenate([mv, gv], axis=1))
+        self._reserve(self.p + k)
+        for i, block in enumerate((v, z, wu[:, :k], wu[:, k:])):
+            self._store[i, :, self.p:self.p + k] = block
+        self.p += k
+        return k
+
+    def _reserve(self, size: int) -> None:
+        if size > self._store.shape[2]:
+            grown = np.empty((*self._store.shape[:2], max(size, 2 * self._store.shape[2])), order="F")
+            grown[:, :, :self.p] = self._store[:, :, :self.p]
+            self._store = grown
 
     def triangle(self) -> np.ndarray:
         """T with ||[W - V Kr^-1 Mr, U - V Kr^-1 Gr] c|| = ||T c|| for every c (see the module notes)."""
+        p = self.p
         back = la.cho_solve(la.cho_factor(self.kr), np.hstack([self.mr, self.gr]))
-        p = self.v.shape[1]
-        outside = np.hstack([self._w - self.v @ back[:, :p], self._u - self.v @ back[:, p:]])
-        return cast(np.ndarray, np.linalg.qr(outside, mode="r"))   # (2p, 2p): R alone
+        outside = np.empty((len(self.v), 2 * p), order="F")
+        np.subtract(self._store[2, :, :p], self.v @ back[:, :p], out=outside[:, :p])
+        np.subtract(self._store[3, :, :p], self.v @ back[:, p:], out=outside[:, p:])
+        return _r_factor(outside)
+
+
+def _r_factor(a: np.ndarray) -> np.ndarray:
+    """R of a QR factorization of the tall matrix a, by row blocks (TSQR: the R of the stacked blocks' Rs).
+
+    Householder QR of a 20,000 x 52 matrix is panel work in LAPACK (memory-bound, ~1 GFLOP/s here);
+    blocks that fit the cache, batched in one call, take half the time, backward stable alike.
+    """
+    rows = max(8 * a.shape[1], TSQR_ROWS)
+    blocks = len(a) // rows
+    if blocks < 2:
+        return cast(np.ndarray, np.linalg.qr(a, mode="r"))
+    heads = np.linalg.qr(a[:blocks * rows].reshape(blocks, rows, a.shape[1]), mode="r")
+    return cast(np.ndarray, np.linalg.qr(np.concatenate([heads.reshape(-1, a.shape[1]), a[blocks * rows:]]), mode="r"))
 
 
 def _ritz(basis: _Basis, ratios: np.ndarray, modes: int) -> tuple[np.ndarray, np.ndarray]:
@@ -223,4 +265,4 @@ def ritz_sweep(M: sp.sparray, G: sp.sparray, flex: Flexibility, exact: Callable[
                 anchors.append(n)
     speeds = np.where(positive, 1 / np.sqrt(np.where(positive, theta[:, :modes], 1.0)), np.nan)
     return RitzSweep(ratios, speeds, np.where(positive, rho, np.nan), np.array(anchors), sum(steps.values()),
-                     basis.v, y[:, :, :modes])
+                     basis.v.copy(), y[:, :, :modes])

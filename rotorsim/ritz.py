@@ -88,6 +88,11 @@ class RitzSweep:
     coefficients: np.ndarray
 
 
+def _fortran(a: np.ndarray, c: np.ndarray) -> np.ndarray:
+    """a @ c, Fortran-ordered (the layout of the basis and of K^-1's fast path)."""
+    return (c.T @ a.T).T
+
+
 def _bordered(old: np.ndarray, side: np.ndarray, corner: np.ndarray) -> np.ndarray:
     """The symmetric matrix [[old, side], [side^T, corner]] (corner symmetrised)."""
     return np.block([[old, side], [side.T, (corner + corner.T) / 2]])
@@ -125,37 +130,64 @@ class _Basis:
         return np.linalg.solve(self.gram, self.v.T @ v) if self.p else np.zeros((0, v.shape[1]))
 
     def add(self, x: np.ndarray, n: float) -> int:
-        """Join the directions of the modes ``x`` (n_dof, k) at ratio ``n``; returns how many joined."""
-        z0 = np.asfortranarray(self._m @ x - n * (self._g @ x))    # = lambda K x for exact modes
-        v = self._f.solve(z0)
+        """Join the directions S(n) x of the modes ``x`` (n_dof, k) at ratio ``n``; returns how many joined."""
+        z = np.asfortranarray(self._m @ x - n * (self._g @ x))    # = lambda K x for exact modes
+        return self._join(self._f.solve(z), z)
+
+    def add_krylov(self, y: np.ndarray, theta: np.ndarray, n: float, tri: np.ndarray) -> int:
+        """Join the new directions of S(n) V y, the Ritz vectors y (p, k) with values theta at ratio n.
+
+        S(n) x = theta x + r for x = V y: only the residuals r are new, and ||r|| = ||T [y; -n y]||
+        with T = :meth:`triangle`.  Their combinations of relative size above DROP are chosen in
+        those small coordinates (an SVD of T [y; -n y] scaled by 1 / ||S x||), and only they are
+        formed, as S(n) V y = (W - n U) y: no K^-1 solve, and the rest of :meth:`_join` works on a
+        few columns instead of k (1 to 6 instead of 18 at 10,000 elements).
+        """
+        p = len(y)
+        outside = tri @ np.concatenate([y, -n * y])
+        x_norm = np.sqrt(np.einsum("pk,pq,qk->k", y, self.gram[:p, :p], y))
+        size = np.maximum(np.abs(theta) * x_norm, np.linalg.norm(outside, axis=0))
+        _, sigma, right_t = np.linalg.svd(outside / size, full_matrices=False)
+        keep = sigma > DROP
+        if not keep.any():
+            return 0
+        pick = y @ (right_t[keep].T / size[:, None] / sigma[keep])
+        w, u = self._store[2, :, :p], self._store[3, :, :p]
+        x = self.v[:, :p] @ pick
+        z = np.asfortranarray(self._m @ x - n * (self._g @ x))
+        return self._join(_fortran(w, pick) - n * _fortran(u, pick), z)
+
+    def _join(self, v: np.ndarray, z: np.ndarray) -> int:
+        """Join the directions v = F z (both (n_dof, k), Fortran-ordered) that are new; returns how many."""
         scale = np.linalg.norm(v, axis=0)
-        v /= scale
-        z0 /= scale
+        v, z0 = v / scale, z / scale
         c = np.zeros((self.p, v.shape[1]))
         for _ in range(2):   # classical Gram-Schmidt, twice (z follows v at the end, in one product)
             step = self._coefficients(v)
-            v -= self.v @ step
+            v -= _fortran(self.v, step)
             c += step
         # Nearly dependent directions: eigen-decomposition of v's Gram matrix (its singular values
         # squared; only sigma > DROP = 1e-6 is kept, far above the Gram matrix's rounding, 1e-16).
         sigma2, right = np.linalg.eigh(v.T @ v)
         keep = sigma2 > DROP**2
+        if not keep.any():
+            return 0
         turn = right[:, keep] / np.sqrt(sigma2[keep])
-        v = v @ turn
+        v = _fortran(v, turn)
         c3 = self._coefficients(v)   # normalised directions carry rounding of order eps / sigma: once more
-        v -= self.v @ c3
+        v -= _fortran(self.v, c3)
         # v is orthonormal to ~eps / sigma^2 <= 1e-4 now: Cholesky of its Gram matrix is the QR triangle.
         tri = la.cholesky(v.T @ v, lower=False)
         into = la.solve_triangular(tri, np.eye(len(tri)), lower=False)
-        z = z0 @ (turn @ into) - self.z @ ((c @ turn + c3) @ into)
+        z = _fortran(z0, turn @ into) - _fortran(self.z, (c @ turn + c3) @ into)
         v = self._f.solve(z)   # v = F z again: the rounding of the steps above, divided by sigma, is gone
+        k = v.shape[1]
         mv, gv = self._m @ v, self._g @ v
         self.mr = _bordered(self.mr, self.v.T @ mv, v.T @ mv)
         self.gr = _bordered(self.gr, self.v.T @ gv, v.T @ gv)
         self.kr = _bordered(self.kr, (self.v.T @ z + self.z.T @ v) / 2, v.T @ z)
         self.gram = _bordered(self.gram, self.v.T @ v, v.T @ v)
-        k = v.shape[1]
-        wu = self._f.solve(np.concatenate([mv, gv], axis=1))
+        wu = self._f.solve(np.asfortranarray(np.concatenate([mv, gv], axis=1)))
         self._reserve(self.p + k)
         for i, block in enumerate((v, z, wu[:, :k], wu[:, k:])):
             self._store[i, :, self.p:self.p + k] = block
@@ -203,9 +235,8 @@ def _ritz(basis: _Basis, ratios: np.ndarray, modes: int) -> tuple[np.ndarray, np
     return theta[:, :-modes - 1:-1], y.reshape(len(low), len(ratios), -1).transpose(1, 0, 2)[:, :, :-modes - 1:-1]
 
 
-def _residuals(basis: _Basis, ratios: np.ndarray, theta: np.ndarray, y: np.ndarray) -> np.ndarray:
-    """||S(n) x - theta x|| / (theta_1 ||x||) of every Ritz pair (x = V y)."""
-    tri = basis.triangle()
+def _residuals(basis: _Basis, tri: np.ndarray, ratios: np.ndarray, theta: np.ndarray, y: np.ndarray) -> np.ndarray:
+    """||S(n) x - theta x|| / (theta_1 ||x||) of every Ritz pair (x = V y), tri the basis's triangle."""
     r = np.linalg.norm(tri[None] @ np.concatenate([y, -ratios[:, None, None] * y], axis=1), axis=1)
     x = np.sqrt(np.einsum("rpk,pq,rqk->rk", y, basis.gram, y))
     return r / (np.abs(theta[:, :1]) * x)
@@ -247,7 +278,8 @@ def ritz_sweep(M: sp.sparray, G: sp.sparray, flex: Flexibility, exact: Callable[
     while True:
         theta, y = _ritz(basis, ratios, modes + GUARD)
         positive = theta[:, :modes] > M.shape[0] * np.finfo(float).eps * np.abs(theta[:, :1])
-        rho = _residuals(basis, ratios, theta[:, :modes], y[:, :, :modes])
+        tri = basis.triangle()
+        rho = _residuals(basis, tri, ratios, theta[:, :modes], y[:, :, :modes])
         worst = rho.max(axis=1)
         failing = worst[order] > tol
         if not failing.any():
@@ -257,8 +289,8 @@ def ritz_sweep(M: sp.sparray, G: sp.sparray, flex: Flexibility, exact: Callable[
             if n in anchors:
                 raise SimulationError(f"relative eigen-residual {worst[i]:.1e} > {tol:.0e} at ratio n = {n:g} "
                                       "although its exact modes are in the basis", "reduced basis")
-            if steps.get(n, 0) < KRYLOV_STEPS:   # S(n) applied to the Ritz vectors there (add does it)
-                basis.add(basis.v[:, :y.shape[1]] @ y[i], n)
+            if steps.get(n, 0) < KRYLOV_STEPS:   # S(n) applied to the Ritz vectors there
+                basis.add_krylov(y[i], theta[i], n, tri)
                 steps[n] = steps.get(n, 0) + 1
             else:
                 basis.add(exact(n, modes + GUARD), n)

@@ -334,8 +334,9 @@ class RatioSolver:
         with small_calls():
             return ritz_sweep(self.model.M, self.model.G, self._flex, self._exact, ratios, modes)
 
-    def _exact(self, n: float, count: int) -> np.ndarray:
-        return self._eigen(n, min(count, self.model.n_dof - 2), vectors=True, tol=ANCHOR_TOL)[1]
+    def _exact(self, n: float, count: int) -> tuple[np.ndarray, np.ndarray]:
+        lam, vec, _ = self._eigen(n, min(count, self.model.n_dof - 2), vectors=True, tol=ANCHOR_TOL)
+        return lam, vec
 
     def _stacked(self, ratios: np.ndarray, modes: int) -> np.ndarray:
         """All ratios' eigenvalues in stacked LAPACK calls of at most 16 MB of matrices each."""

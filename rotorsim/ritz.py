@@ -129,10 +129,13 @@ class _Basis:
         """Least-squares coefficients of v in the basis (V^T V is the identity to the rounding v = F z left)."""
         return np.linalg.solve(self.gram, self.v.T @ v) if self.p else np.zeros((0, v.shape[1]))
 
-    def add(self, x: np.ndarray, n: float) -> int:
-        """Join the directions S(n) x of the modes ``x`` (n_dof, k) at ratio ``n``; returns how many joined."""
-        z = np.asfortranarray(self._m @ x - n * (self._g @ x))    # = lambda K x for exact modes
-        return self._join(self._f.solve(z), z)
+    def add(self, lam: np.ndarray, x: np.ndarray, n: float) -> int:
+        """Join the exact modes ``x`` (n_dof, k) with eigenvalues ``lam`` at ratio ``n``; returns how many joined.
+
+        z = (M - nG) x = lambda K x, and v = lambda x stands in for F z while the new directions
+        are chosen (they agree to the modes' accuracy); the directions kept are made as F z.
+        """
+        return self._join(x * lam, np.asfortranarray(self._m @ x - n * (self._g @ x)))
 
     def add_krylov(self, y: np.ndarray, theta: np.ndarray, n: float, tri: np.ndarray) -> int:
         """Join the new directions of S(n) V y, the Ritz vectors y (p, k) with values theta at ratio n.
@@ -205,8 +208,8 @@ class _Basis:
         p = self.p
         back = la.cho_solve(la.cho_factor(self.kr), np.hstack([self.mr, self.gr]))
         outside = np.empty((len(self.v), 2 * p), order="F")
-        np.subtract(self._store[2, :, :p], self.v @ back[:, :p], out=outside[:, :p])
-        np.subtract(self._store[3, :, :p], self.v @ back[:, p:], out=outside[:, p:])
+        np.subtract(self._store[2, :, :p], _fortran(self.v, back[:, :p]), out=outside[:, :p])
+        np.subtract(self._store[3, :, :p], _fortran(self.v, back[:, p:]), out=outside[:, p:])
         return _r_factor(outside)
 
 
@@ -250,7 +253,8 @@ def _worst_of_runs(failing: np.ndarray, score: np.ndarray) -> list[int]:
     return [int(a + np.argmax(score[a:b])) for a, b in pieces]
 
 
-def ritz_sweep(M: sp.sparray, G: sp.sparray, flex: Flexibility, exact: Callable[[float, int], np.ndarray],
+def ritz_sweep(M: sp.sparray, G: sp.sparray, flex: Flexibility,
+               exact: Callable[[float, int], tuple[np.ndarray, np.ndarray]],
                ratios, modes: int, tol: float = RESIDUAL_TOL) -> RitzSweep:
     """Whirl speeds at every ratio by Rayleigh-Ritz on anchors' exact modes, each residual-checked.
 
@@ -258,7 +262,8 @@ def ritz_sweep(M: sp.sparray, G: sp.sparray, flex: Flexibility, exact: Callable[
     ----------
     M, G : sparse mass and gyroscopic matrices on the free DOF.
     flex : applies K^-1.
-    exact : ``exact(n, count)`` returns the ``count`` dominant exact modes at ratio n, (n_dof, count).
+    exact : ``exact(n, count)`` returns the ``count`` dominant eigenvalues and modes at ratio n, (count,)
+        and (n_dof, count).
     ratios : the spin/whirl ratios.
     modes : whirl speeds asked per ratio.
     tol : largest accepted relative eigen-residual.
@@ -273,7 +278,7 @@ def ritz_sweep(M: sp.sparray, G: sp.sparray, flex: Flexibility, exact: Callable[
     basis, anchors = _Basis(M, G, flex), []
     steps: dict[float, int] = {}
     middle = float(ratios[order[len(ratios) // 2]])
-    basis.add(exact(middle, modes + GUARD), middle)
+    basis.add(*exact(middle, modes + GUARD), middle)
     anchors.append(middle)
     while True:
         theta, y = _ritz(basis, ratios, modes + GUARD)
@@ -293,7 +298,7 @@ def ritz_sweep(M: sp.sparray, G: sp.sparray, flex: Flexibility, exact: Callable[
                 basis.add_krylov(y[i], theta[i], n, tri)
                 steps[n] = steps.get(n, 0) + 1
             else:
-                basis.add(exact(n, modes + GUARD), n)
+                basis.add(*exact(n, modes + GUARD), n)
                 anchors.append(n)
     speeds = np.where(positive, 1 / np.sqrt(np.where(positive, theta[:, :modes], 1.0)), np.nan)
     return RitzSweep(ratios, speeds, np.where(positive, rho, np.nan), np.array(anchors), sum(steps.values()),

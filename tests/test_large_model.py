@@ -100,6 +100,37 @@ def test_flexibility_inverts_k(name):
     np.testing.assert_allclose(flex.root_t(w), R.T @ w, rtol=0, atol=1e-12 * np.abs(R.T @ w).max())
 
 
+@pytest.mark.parametrize("name", sorted(LAYOUTS))
+def test_flexibility_solves_blocks_in_either_memory_order(name):
+    """Definition: K (K^-1 B) = B for a 5-column block given C- and Fortran-ordered (the row layout the
+    solve uses inside), and each column equals the solve of that column alone."""
+    model = assemble(rotor_on(LAYOUTS[name]))
+    flex = Flexibility(stiffness_root(model))
+    K = model.K.toarray()
+    block = np.random.default_rng(7).standard_normal((model.n_dof, 5))
+    for b in (np.ascontiguousarray(block), np.asfortranarray(block)):
+        x = flex.solve(b)
+        assert x.shape == b.shape
+        np.testing.assert_allclose(K @ x, b, atol=1e-9 * np.abs(b).max())
+        for j in range(b.shape[1]):
+            np.testing.assert_allclose(x[:, j], flex.solve(np.ascontiguousarray(b[:, j])), rtol=0,
+                                       atol=1e-14 * np.abs(x).max())
+
+
+def test_row_block_triangle_is_a_qr_triangle():
+    """Definition of the R factor: for a tall 2,345 x 12 matrix (rows not a multiple of the block),
+    ritz._r_factor's R is upper triangular with R^T R = A^T A and ||R c|| = ||A c||, as numpy's
+    Householder QR of the whole matrix."""
+    a = np.random.default_rng(3).standard_normal((2_345, 12)) * np.logspace(0, -8, 12)
+    tri = ritz._r_factor(a)
+    assert tri.shape == (12, 12)
+    np.testing.assert_array_equal(np.tril(tri, -1), 0)
+    reference = np.linalg.qr(a, mode="r")
+    np.testing.assert_allclose(np.abs(np.diag(tri)), np.abs(np.diag(reference)), rtol=1e-10)
+    c = np.random.default_rng(4).standard_normal((12, 3))
+    np.testing.assert_allclose(np.linalg.norm(tri @ c, axis=0), np.linalg.norm(a @ c, axis=0), rtol=1e-12)
+
+
 @pytest.mark.parametrize("scheme", SCHEMES)
 @pytest.mark.parametrize("name", ["three pinned", "pinned + two springs"])
 def test_dense_and_sparse_agree_on_indeterminate_rotors(name, scheme):

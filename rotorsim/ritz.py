@@ -223,7 +223,8 @@ def _r_factor(a: np.ndarray) -> np.ndarray:
     blocks = len(a) // rows
     if blocks < 2:
         return cast(np.ndarray, np.linalg.qr(a, mode="r"))
-    heads = np.linalg.qr(a[:blocks * rows].reshape(blocks, rows, a.shape[1]), mode="r")
+    stacked: np.ndarray = a[:blocks * rows].reshape(blocks, rows, a.shape[1])
+    heads = cast(np.ndarray, np.linalg.qr(stacked, mode="r"))
     return cast(np.ndarray, np.linalg.qr(np.concatenate([heads.reshape(-1, a.shape[1]), a[blocks * rows:]]), mode="r"))
 
 

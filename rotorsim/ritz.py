@@ -26,8 +26,10 @@ D_M - n D_G.  Two choices follow from rounding, measured on a 2,000-element
 shaft: the K-norm of r has a floor near eps (L/h)^2 ~ 1e-9 theta_1 (it weighs
 the strain of rounding noise), and a residual divided by each mode's own
 theta has a floor ~5e-8 for the tenth mode; the Euclidean norm relative to
-theta_1 stays near 1e-12.  Where a ratio fails, its exact modes join the
-basis (the worst ratio of each failing run of ratios) and the sweep repeats.
+theta_1 stays near 1e-12.  Where a ratio fails (the worst ratio of each failing
+run), the new directions of S(n) applied to its Ritz vectors join the basis,
+chosen in T's coordinates and formed without a K^-1 solve; after KRYLOV_STEPS
+of them, its exact modes; and the sweep repeats.
 No array larger than n_dof x (2 basis size) exists.  docs/reduced-basis.md
 derives it.
 """

@@ -129,7 +129,9 @@ class Flexibility:
         breaks = np.flatnonzero(np.diff(root.free) != 1) + 1
         self._runs = [(slice(f[0], f[-1] + 1), slice(a, a + len(f)))
                       for f, a in zip(np.split(root.free, breaks), np.concatenate([[0], breaks]), strict=True)]
-        self._fixed = np.setdiff1d(np.arange(2 * (len(root.l) + 1)), root.free)
+        fixed = np.ones(2 * (len(root.l) + 1), dtype=bool)
+        fixed[root.free] = False
+        self._fixed = np.flatnonzero(fixed)   # (np.setdiff1d took 16 ms at 20,000 DOF)
         self._nodes, pinned = root.support_nodes, np.isinf(root.support_k)
         self._scale = np.sqrt(np.where(pinned, 1.0, root.support_k))
         ns = len(self._nodes)

@@ -26,8 +26,10 @@ D_M - n D_G.  Two choices follow from rounding, measured on a 2,000-element
 shaft: the K-norm of r has a floor near eps (L/h)^2 ~ 1e-9 theta_1 (it weighs
 the strain of rounding noise), and a residual divided by each mode's own
 theta has a floor ~5e-8 for the tenth mode; the Euclidean norm relative to
-theta_1 stays near 1e-12.  Where a ratio fails, its exact modes join the
-basis (the worst ratio of each failing run of ratios) and the sweep repeats.
+theta_1 stays near 1e-12.  Where a ratio fails (the worst ratio of each failing
+run), the new directions of S(n) applied to its Ritz vectors join the basis,
+chosen in T's coordinates and formed without a K^-1 solve; after KRYLOV_STEPS
+of them, its exact modes; and the sweep repeats.
 No array larger than n_dof x (2 basis size) exists.  docs/reduced-basis.md
 derives it.
 """
@@ -54,6 +56,8 @@ KRYLOV_STEPS = 3
 RUN_CAP = 0.25
 #: A new basis direction shorter than this (K-norm, relative) after orthogonalization is dropped.
 DROP = 1e-6
+#: Rows per block of the residual triangle's QR factorization (at least 8 columns' worth).
+TSQR_ROWS = 1000
 
 
 class Flexibility(Protocol):
@@ -86,6 +90,11 @@ class RitzSweep:
     coefficients: np.ndarray
 
 
+def _fortran(a: np.ndarray, c: np.ndarray) -> np.ndarray:
+    """a @ c, Fortran-ordered (the layout of the basis and of K^-1's fast path)."""
+    return (c.T @ a.T).T
+
+
 def _bordered(old: np.ndarray, side: np.ndarray, corner: np.ndarray) -> np.ndarray:
     """The symmetric matrix [[old, side], [side^T, corner]] (corner symmetrised)."""
     return np.block([[old, side], [side.T, (corner + corner.T) / 2]])
@@ -99,55 +108,126 @@ class _Basis:
     use the one operator F, and rounding noise in z is smoothed by F
     instead of amplified by K.  V is orthonormalised in the Euclidean sense,
     where dropping a nearly dependent direction needs no K, then remade
-    as F Z, which moves it by the rounding of those steps only.
+    as F Z, which moves it by the rounding of those steps only.  V, Z,
+    W = F M V and U = F G V are column blocks of one Fortran-ordered store
+    that doubles when full (F's fast layout, no copy of the basis per step).
     """
 
     def __init__(self, M: sp.sparray, G: sp.sparray, flex: Flexibility):
         self._m, self._g, self._f = M, G, flex
-        n = M.shape[0]
-        self.v, self.z = np.zeros((n, 0)), np.zeros((n, 0))
+        self._store = np.empty((4, M.shape[0], 0), order="F")
+        self.p = 0
         self.mr, self.gr, self.kr, self.gram = (np.zeros((0, 0)) for _ in range(4))
-        self._w, self._u = np.zeros((n, 0)), np.zeros((n, 0))
 
-    def _project_out(self, v: np.ndarray, z: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        for _ in range(2):   # classical Gram-Schmidt, twice
-            c = self._coefficients(v)
-            v, z = v - self.v @ c, z - self.z @ c
-        return v, z
+    @property
+    def v(self) -> np.ndarray:
+        return self._store[0, :, :self.p]
+
+    @property
+    def z(self) -> np.ndarray:
+        return self._store[1, :, :self.p]
 
     def _coefficients(self, v: np.ndarray) -> np.ndarray:
         """Least-squares coefficients of v in the basis (V^T V is the identity to the rounding v = F z left)."""
-        return np.linalg.solve(self.gram, self.v.T @ v) if len(self.gram) else np.zeros((0, v.shape[1]))
+        return np.linalg.solve(self.gram, self.v.T @ v) if self.p else np.zeros((0, v.shape[1]))
 
-    def add(self, x: np.ndarray, n: float) -> int:
-        """Join the directions of the modes ``x`` (n_dof, k) at ratio ``n``; returns how many joined."""
-        z = self._m @ x - n * (self._g @ x)    # = lambda K x for exact modes
-        v = self._f.solve(z)
-        scale = np.linalg.norm(v, axis=0)
-        v, z = self._project_out(v / scale, z / scale)
-        _, sigma, right_t = np.linalg.svd(v, full_matrices=False)
+    def add(self, lam: np.ndarray, x: np.ndarray, n: float) -> int:
+        """Join the exact modes ``x`` (n_dof, k) with eigenvalues ``lam`` at ratio ``n``; returns how many joined.
+
+        z = (M - nG) x = lambda K x, and v = lambda x stands in for F z while the new directions
+        are chosen (they agree to the modes' accuracy); the directions kept are made as F z.
+        """
+        return self._join(x * lam, np.asfortranarray(self._m @ x - n * (self._g @ x)))
+
+    def add_krylov(self, y: np.ndarray, theta: np.ndarray, n: float, tri: np.ndarray) -> int:
+        """Join the new directions of S(n) V y, the Ritz vectors y (p, k) with values theta at ratio n.
+
+        S(n) x = theta x + r for x = V y: only the residuals r are new, and ||r|| = ||T [y; -n y]||
+        with T = :meth:`triangle`.  Their combinations of relative size above DROP are chosen in
+        those small coordinates (an SVD of T [y; -n y] scaled by 1 / ||S x||), and only they are
+        formed, as S(n) V y = (W - n U) y: no K^-1 solve, and the rest of :meth:`_join` works on a
+        few columns instead of k (1 to 6 instead of 18 at 10,000 elements).
+        """
+        p = len(y)
+        outside = tri @ np.concatenate([y, -n * y])
+        x_norm = np.sqrt(np.einsum("pk,pq,qk->k", y, self.gram[:p, :p], y))
+        size = np.maximum(np.abs(theta) * x_norm, np.linalg.norm(outside, axis=0))
+        _, sigma, right_t = np.linalg.svd(outside / size, full_matrices=False)
         keep = sigma > DROP
-        turn = right_t[keep].T / sigma[keep]
-        v, z = v @ turn, z @ turn
-        c = self._coefficients(v)   # normalised directions carry rounding of order eps / sigma: once more
-        v, tri = np.linalg.qr(v - self.v @ c)
-        z = la.solve_triangular(tri, (z - self.z @ c).T, trans="T", lower=False).T
+        if not keep.any():
+            return 0
+        pick = y @ (right_t[keep].T / size[:, None] / sigma[keep])
+        w, u = self._store[2, :, :p], self._store[3, :, :p]
+        x = self.v[:, :p] @ pick
+        z = np.asfortranarray(self._m @ x - n * (self._g @ x))
+        return self._join(_fortran(w, pick) - n * _fortran(u, pick), z)
+
+    def _join(self, v: np.ndarray, z: np.ndarray) -> int:
+        """Join the directions v = F z (both (n_dof, k), Fortran-ordered) that are new; returns how many."""
+        scale = np.linalg.norm(v, axis=0)
+        v, z0 = v / scale, z / scale
+        c = np.zeros((self.p, v.shape[1]))
+        for _ in range(2):   # classical Gram-Schmidt, twice (z follows v at the end, in one product)
+            step = self._coefficients(v)
+            v -= _fortran(self.v, step)
+            c += step
+        # Nearly dependent directions: eigen-decomposition of v's Gram matrix (its singular values
+        # squared; only sigma > DROP = 1e-6 is kept, far above the Gram matrix's rounding, 1e-16).
+        sigma2, right = np.linalg.eigh(v.T @ v)
+        keep = sigma2 > DROP**2
+        if not keep.any():
+            return 0
+        turn = right[:, keep] / np.sqrt(sigma2[keep])
+        v = _fortran(v, turn)
+        c3 = self._coefficients(v)   # normalised directions carry rounding of order eps / sigma: once more
+        v -= _fortran(self.v, c3)
+        # v is orthonormal to ~eps / sigma^2 <= 1e-4 now: Cholesky of its Gram matrix is the QR triangle.
+        tri = la.cholesky(v.T @ v, lower=False)
+        into = la.solve_triangular(tri, np.eye(len(tri)), lower=False)
+        z = _fortran(z0, turn @ into) - _fortran(self.z, (c @ turn + c3) @ into)
         v = self._f.solve(z)   # v = F z again: the rounding of the steps above, divided by sigma, is gone
+        k = v.shape[1]
         mv, gv = self._m @ v, self._g @ v
         self.mr = _bordered(self.mr, self.v.T @ mv, v.T @ mv)
         self.gr = _bordered(self.gr, self.v.T @ gv, v.T @ gv)
         self.kr = _bordered(self.kr, (self.v.T @ z + self.z.T @ v) / 2, v.T @ z)
         self.gram = _bordered(self.gram, self.v.T @ v, v.T @ v)
-        self.v, self.z = np.hstack([self.v, v]), np.hstack([self.z, z])
-        self._w, self._u = np.hstack([self._w, self._f.solve(mv)]), np.hstack([self._u, self._f.solve(gv)])
-        return int(keep.sum())
+        wu = self._f.solve(np.asfortranarray(np.concatenate([mv, gv], axis=1)))
+        self._reserve(self.p + k)
+        for i, block in enumerate((v, z, wu[:, :k], wu[:, k:])):
+            self._store[i, :, self.p:self.p + k] = block
+        self.p += k
+        return k
+
+    def _reserve(self, size: int) -> None:
+        if size > self._store.shape[2]:
+            grown = np.empty((*self._store.shape[:2], max(size, 2 * self._store.shape[2])), order="F")
+            grown[:, :, :self.p] = self._store[:, :, :self.p]
+            self._store = grown
 
     def triangle(self) -> np.ndarray:
         """T with ||[W - V Kr^-1 Mr, U - V Kr^-1 Gr] c|| = ||T c|| for every c (see the module notes)."""
+        p = self.p
         back = la.cho_solve(la.cho_factor(self.kr), np.hstack([self.mr, self.gr]))
-        p = self.v.shape[1]
-        outside = np.hstack([self._w - self.v @ back[:, :p], self._u - self.v @ back[:, p:]])
-        return cast(np.ndarray, np.linalg.qr(outside, mode="r"))   # (2p, 2p): R alone
+        outside = np.empty((len(self.v), 2 * p), order="F")
+        np.subtract(self._store[2, :, :p], _fortran(self.v, back[:, :p]), out=outside[:, :p])
+        np.subtract(self._store[3, :, :p], _fortran(self.v, back[:, p:]), out=outside[:, p:])
+        return _r_factor(outside)
+
+
+def _r_factor(a: np.ndarray) -> np.ndarray:
+    """R of a QR factorization of the tall matrix a, by row blocks (TSQR: the R of the stacked blocks' Rs).
+
+    Householder QR of a 20,000 x 52 matrix is panel work in LAPACK (memory-bound, ~1 GFLOP/s here);
+    blocks that fit the cache, batched in one call, take half the time, backward stable alike.
+    """
+    rows = max(8 * a.shape[1], TSQR_ROWS)
+    blocks = len(a) // rows
+    if blocks < 2:
+        return cast(np.ndarray, np.linalg.qr(a, mode="r"))
+    stacked: np.ndarray = a[:blocks * rows].reshape(blocks, rows, a.shape[1])
+    heads = cast(np.ndarray, np.linalg.qr(stacked, mode="r"))
+    return cast(np.ndarray, np.linalg.qr(np.concatenate([heads.reshape(-1, a.shape[1]), a[blocks * rows:]]), mode="r"))
 
 
 def _ritz(basis: _Basis, ratios: np.ndarray, modes: int) -> tuple[np.ndarray, np.ndarray]:
@@ -161,9 +241,8 @@ def _ritz(basis: _Basis, ratios: np.ndarray, modes: int) -> tuple[np.ndarray, np
     return theta[:, :-modes - 1:-1], y.reshape(len(low), len(ratios), -1).transpose(1, 0, 2)[:, :, :-modes - 1:-1]
 
 
-def _residuals(basis: _Basis, ratios: np.ndarray, theta: np.ndarray, y: np.ndarray) -> np.ndarray:
-    """||S(n) x - theta x|| / (theta_1 ||x||) of every Ritz pair (x = V y)."""
-    tri = basis.triangle()
+def _residuals(basis: _Basis, tri: np.ndarray, ratios: np.ndarray, theta: np.ndarray, y: np.ndarray) -> np.ndarray:
+    """||S(n) x - theta x|| / (theta_1 ||x||) of every Ritz pair (x = V y), tri the basis's triangle."""
     r = np.linalg.norm(tri[None] @ np.concatenate([y, -ratios[:, None, None] * y], axis=1), axis=1)
     x = np.sqrt(np.einsum("rpk,pq,rqk->rk", y, basis.gram, y))
     return r / (np.abs(theta[:, :1]) * x)
@@ -177,7 +256,8 @@ def _worst_of_runs(failing: np.ndarray, score: np.ndarray, run_cap: float = RUN_
     return [int(a + np.argmax(score[a:b])) for a, b in pieces]
 
 
-def ritz_sweep(M: sp.sparray, G: sp.sparray, flex: Flexibility, exact: Callable[[float, int], np.ndarray],
+def ritz_sweep(M: sp.sparray, G: sp.sparray, flex: Flexibility,
+               exact: Callable[[float, int], tuple[np.ndarray, np.ndarray]],
                ratios, modes: int, tol: float = RESIDUAL_TOL) -> RitzSweep:
     """Whirl speeds at every ratio by Rayleigh-Ritz on anchors' exact modes, each residual-checked.
 
@@ -185,7 +265,8 @@ def ritz_sweep(M: sp.sparray, G: sp.sparray, flex: Flexibility, exact: Callable[
     ----------
     M, G : sparse mass and gyroscopic matrices on the free DOF.
     flex : applies K^-1.
-    exact : ``exact(n, count)`` returns the ``count`` dominant exact modes at ratio n, (n_dof, count).
+    exact : ``exact(n, count)`` returns the ``count`` dominant eigenvalues and modes at ratio n, (count,)
+        and (n_dof, count).
     ratios : the spin/whirl ratios.
     modes : whirl speeds asked per ratio.
     tol : largest accepted relative eigen-residual.
@@ -200,12 +281,13 @@ def ritz_sweep(M: sp.sparray, G: sp.sparray, flex: Flexibility, exact: Callable[
     basis, anchors = _Basis(M, G, flex), []
     steps: dict[float, int] = {}
     middle = float(ratios[order[len(ratios) // 2]])
-    basis.add(exact(middle, modes + GUARD), middle)
+    basis.add(*exact(middle, modes + GUARD), middle)
     anchors.append(middle)
     while True:
         theta, y = _ritz(basis, ratios, modes + GUARD)
         positive = theta[:, :modes] > M.shape[0] * np.finfo(float).eps * np.abs(theta[:, :1])
-        rho = _residuals(basis, ratios, theta[:, :modes], y[:, :, :modes])
+        tri = basis.triangle()
+        rho = _residuals(basis, tri, ratios, theta[:, :modes], y[:, :, :modes])
         worst = rho.max(axis=1)
         failing = worst[order] > tol
         if not failing.any():
@@ -215,12 +297,12 @@ def ritz_sweep(M: sp.sparray, G: sp.sparray, flex: Flexibility, exact: Callable[
             if n in anchors:
                 raise SimulationError(f"relative eigen-residual {worst[i]:.1e} > {tol:.0e} at ratio n = {n:g} "
                                       "although its exact modes are in the basis", "reduced basis")
-            if steps.get(n, 0) < KRYLOV_STEPS:   # S(n) applied to the Ritz vectors there (add does it)
-                basis.add(basis.v[:, :y.shape[1]] @ y[i], n)
+            if steps.get(n, 0) < KRYLOV_STEPS:   # S(n) applied to the Ritz vectors there
+                basis.add_krylov(y[i], theta[i], n, tri)
                 steps[n] = steps.get(n, 0) + 1
             else:
-                basis.add(exact(n, modes + GUARD), n)
+                basis.add(*exact(n, modes + GUARD), n)
                 anchors.append(n)
     speeds = np.where(positive, 1 / np.sqrt(np.where(positive, theta[:, :modes], 1.0)), np.nan)
     return RitzSweep(ratios, speeds, np.where(positive, rho, np.nan), np.array(anchors), sum(steps.values()),
-                     basis.v, y[:, :, :modes])
+                     basis.v.copy(), y[:, :, :modes])

@@ -161,19 +161,20 @@ class Reader:
         self.array = np.frombuffer(self._values, dtype=np.float64)
 
     def read(self) -> np.ndarray:
-        slave = self._slave
-        status = slave._get_real(slave.fmu.component, self._vrs, self._n, self._values)
-        if status > FMI2_WARNING:
-            raise FMICallException(function="fmi2GetReal", status=status)
+        self._fill(self._n)
         return self.array
 
     def read_rows(self, rows: int, width: int) -> np.ndarray:
         """The first ``rows`` x ``width`` values as a (rows, width) view (one fmi2GetReal of them)."""
-        slave, n = self._slave, rows * width
+        self._fill(rows * width)
+        return self.array[:rows * width].reshape(rows, width)
+
+    def _fill(self, n: int) -> None:
+        """fmi2GetReal of the first ``n`` value references into the array, its status checked."""
+        slave = self._slave
         status = slave._get_real(slave.fmu.component, self._vrs, n, self._values)
         if status > FMI2_WARNING:
             raise FMICallException(function="fmi2GetReal", status=status)
-        return self.array[:n].reshape(rows, width)
 
 
 def output_vrs_of(description, nodes) -> list[int]:

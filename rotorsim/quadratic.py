@@ -11,7 +11,7 @@ pencil A x = omega B x, A = [[0, I], [K, Omega G]], B = diag(I, M), and
     A^-1 B [Z; W] = [K^-1 (M W - Omega G Z); Z]
 
 needs only K^-1: :class:`SpeedSolver` prepares it once (the stiffness-root
-:class:`~rotorsim.eigen.Flexibility`) and finds the roots of smallest |omega|
+:class:`~rotorsim.flexibility.Flexibility`) and finds the roots of smallest |omega|
 as the largest eigenvalues mu = 1/omega of A^-1 B with ARPACK for large
 models.  Small ones use the symmetric form of the same pencil,
 
@@ -42,7 +42,8 @@ import scipy.linalg as la
 import scipy.sparse.linalg as sla
 
 from .assembly import Model, stiffness_root
-from .eigen import DENSE_LIMIT, Flexibility
+from .eigen import DENSE_LIMIT
+from .flexibility import Flexibility
 
 
 @dataclass(frozen=True, eq=False)

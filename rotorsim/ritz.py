@@ -61,7 +61,7 @@ TSQR_ROWS = 1000
 
 
 class Flexibility(Protocol):
-    """K^-1 applied to blocks (:class:`rotorsim.eigen.Flexibility`)."""
+    """K^-1 applied to blocks (:class:`rotorsim.flexibility.Flexibility`)."""
 
     def solve(self, b: np.ndarray) -> np.ndarray: ...
 

@@ -7,7 +7,7 @@ References: docs/formulation.md, "An exact reference: the uniform simply support
 the consistent error falls at order h^4 (6.5e-8 at 32 elements), so at 10,000 elements the
 lowest modes carry no discretization error a double can see and what is left is roundoff.
 Solving with K's own entries gave 3e-3 .. 5e-2 here (cancellation ~ eps (L/h)^4); the
-stiffness root (rotorsim.eigen.Flexibility) keeps it near 1e-12.  Independent method for the
+stiffness root (rotorsim.flexibility.Flexibility) keeps it near 1e-12.  Independent method for the
 force method's support system: K @ K^-1 b = b for every kind of support layout, and the dense
 and sparse paths agree on a statically indeterminate (three-support) rotor.
 
@@ -25,9 +25,10 @@ from threadpoolctl import threadpool_info, threadpool_limits
 
 from rotorsim import ritz
 from rotorsim.assembly import assemble, stiffness_root
-from rotorsim.eigen import Flexibility, RatioSolver, small_calls
+from rotorsim.eigen import RatioSolver, small_calls
 from rotorsim.elements import SCHEMES
 from rotorsim.errors import SimulationError
+from rotorsim.flexibility import Flexibility
 from rotorsim.model import Disc, Material, Rotor, Section, Support
 
 STEEL = Material(E=2.0e11, rho=7810.0)

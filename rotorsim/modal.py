@@ -224,11 +224,15 @@ class _FirstOrder:
         the null vector of s^2 M + s D + K (:func:`null_vectors`)."""
         k, d, m = matrices
         root = np.asarray(s, dtype=complex)[:, None, None]
-        shapes = null_vectors(root * root * m + root * d + k).T
-        if self.doubled:   # q = [U; V]: z = U + jV forward part, backward part U - jV
-            u, v = shapes[:len(shapes) // 2], shapes[len(shapes) // 2:]
-            shapes = np.vstack([u + 1j * v, u - 1j * v])
-        return shapes
+        return self.shapes(null_vectors(root * root * m + root * d + k).T)
+
+    def shapes(self, x: np.ndarray) -> np.ndarray:
+        """Solution vectors x (rows: DOF, one column per root) as shapes: W = [Z_a; Z_b] for the real form
+        q = [U; V] of (z, conj z) (z = U + jV forward part, backward part U - jV), x itself for z."""
+        if not self.doubled:
+            return x
+        u, v = x[:len(x) // 2], x[len(x) // 2:]
+        return np.vstack([u + 1j * v, u - 1j * v])
 
     def sparse_roots(self, speed: float, count: int) -> tuple[np.ndarray, np.ndarray]:
         k, d = self.matrices(speed)
@@ -300,10 +304,10 @@ def modal(model: Model, speeds, modes: int = 4, dense: bool | None = None,
 def _sweep(model: Model, speeds: np.ndarray, modes: int, dense: bool | None,
            reduced: bool = False) -> tuple[ModalResult, ...]:
     dense = model.n_dof <= DENSE_LIMIT if dense is None else dense
-    solver = _FirstOrder(model, doubled_form=not model.is_isotropic, dense=dense)
     if reduced and not dense:
         raise InputError(f"reduced = True needs the dense path (dense = True, or at most {DENSE_LIMIT} DOF), "
                          f"got dense = False for {model.n_dof} DOF")
+    solver = _FirstOrder(model, doubled_form=not model.is_isotropic, dense=dense)
     if reduced:
         from . import modal_reduced  # here: it builds on this module
         return modal_reduced.reduced_sweep(solver, speeds, modes).results

@@ -40,9 +40,8 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.linalg as la
 
-from .modal import ModalResult, SpeedParts, _at_speed, _FirstOrder, _mode, _snapped, candidates, null_vectors
+from .modal import ModalResult, SpeedParts, _at_speed, _FirstOrder, _modes, _snapped, candidates, null_vectors
 from .ritz import _worst_of_runs
-from .synchronous import forward_fraction
 
 #: Largest rho of an asked root accepted (docs/modal-reduced.md: log decrements within ~2e-10 of the dense path's).
 RESIDUAL_TOL = 1e-8
@@ -195,21 +194,13 @@ class _Sweep:
         return basis.add(t.T)
 
     def results(self, speeds: np.ndarray, s: np.ndarray, x: np.ndarray) -> list[ModalResult]:
-        """The ModalResults of checked roots (rows: speeds, ascending |s|): the lowest ``modes`` by damped
-        frequency, with the stability of all checked roots."""
+        """The ModalResults of checked roots (rows: speeds; x: their vectors): the lowest ``modes`` picked and
+        ordered as the dense path does (:func:`rotorsim.modal._modes`), with the stability of all checked
+        roots."""
         s = _snapped(s)
-        order = np.argsort(np.abs(s[:, :self.modes].imag), axis=1, kind="stable")
-        picked = np.take_along_axis(s, order, axis=1)
-        if self.solver.doubled:
-            n = x.shape[2] // 2
-            w = np.take_along_axis(x, order[:, :, None], axis=1).reshape(-1, 2 * n).T
-            u, v = w[:n], w[n:]
-            fractions = forward_fraction(self.solver.model, u + 1j * v, u - 1j * v).reshape(order.shape)
-        else:
-            fractions = (picked.imag > 0).astype(float)
-        stable = np.all(s.real <= 0, axis=1)
-        return [ModalResult(float(w), tuple(_mode(r, f) for r, f in zip(row, frow, strict=True)), bool(ok))
-                for w, row, frow, ok in zip(speeds, picked, fractions, stable, strict=True)]
+        return [ModalResult(float(w), _modes(self.solver, row, lambda pick, xs=xs: self.solver.shapes(xs[pick].T),
+                                             self.modes), bool(np.all(row.real <= 0)))
+                for w, row, xs in zip(speeds, s, x, strict=True)]
 
 
 def reduced_sweep(solver: _FirstOrder, speeds: np.ndarray, modes: int, tol: float = RESIDUAL_TOL,

@@ -93,6 +93,11 @@ def thread_ratio(run, repeats: int = REPEATS) -> tuple[float, float, float]:
     return statistics.median(default), statistics.median(one), statistics.median(d / o for d, o in pairs)
 
 
+def median_wall(run, repeats: int = REPEATS) -> float:
+    """Median wall seconds of ``repeats`` calls after a warm-up (:func:`median_time`)."""
+    return float(median_time(run, repeats)[0][0])
+
+
 def median_time(run, repeats: int = REPEATS):
     """((median wall s, median CPU s), last result) of ``repeats`` calls after one untimed warm-up.
 

@@ -32,7 +32,7 @@ import numpy as np
 from threadpoolctl import threadpool_limits
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from campbell_bench import import_ross, machine, median_time  # noqa: E402
+from campbell_bench import import_ross, machine, median_wall  # noqa: E402
 from timeint_bench import AT, DAMPED, ME, ross_run  # noqa: E402
 
 from rotorsim.assembly import assemble  # noqa: E402
@@ -53,14 +53,9 @@ def profiles() -> dict[str, SpeedProfile]:
             "run-up": SpeedProfile.ramp(SPEED0, SPEED0 + SLOPE * duration, rate=SLOPE)}
 
 
-def median_seconds(run, repeats: int) -> float:
-    """Median wall seconds of ``repeats`` calls after a warm-up (``campbell_bench.median_time``)."""
-    return float(median_time(run, repeats)[0][0])
-
-
 def rotorsim_us(engine, model, profile: SpeedProfile) -> float:
     request = RunRequest.of(model, profile, [Unbalance(AT, ME)], dt=H, sample_every=1)
-    return median_seconds(lambda: engine.run(request), REPEATS) / STEPS * 1e6
+    return median_wall(lambda: engine.run(request), REPEATS) / STEPS * 1e6
 
 
 def ross_us(rs, rotor, damping, profile: SpeedProfile) -> float:

@@ -33,7 +33,7 @@ import numpy as np
 from threadpoolctl import threadpool_limits
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from campbell_bench import import_ross, machine, median_time, ross_rotor  # noqa: E402
+from campbell_bench import import_ross, machine, median_wall, ross_rotor  # noqa: E402
 
 import rotorsim  # noqa: E402
 from rotorsim.model import BearingTable, Rotor, Support  # noqa: E402
@@ -47,11 +47,6 @@ BEARINGS = {
 }
 
 
-def median_s(run, repeats: int) -> float:
-    """Median wall seconds of ``repeats`` calls after a warm-up (``campbell_bench.median_time``)."""
-    return float(median_time(run, repeats)[0][0])
-
-
 def ross_modal(rs, rotor: Rotor):
     """Median s of run_modal at every speed (a fresh rotor per run), and the last run's top-speed modes."""
     last = []
@@ -61,7 +56,7 @@ def ross_modal(rs, rotor: Rotor):
         last[:] = [built.run_modal(s, num_modes=16) for s in SPEEDS]
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
-        seconds = median_s(run, ROSS_REPEATS)
+        seconds = median_wall(run, ROSS_REPEATS)
     return seconds, last[-1]
 
 
@@ -90,9 +85,9 @@ def main() -> None:
             bearing_rotor = replace(rotor, supports=tuple(Support(s.at, "bearing", bearing=table)
                                                           for s in rotor.supports))
             model = rotorsim.assemble(bearing_rotor)
-            reduced = median_s(lambda m=model: rotorsim.modal(m, SPEEDS, MODES, reduced=True), REPEATS)
-            dense = median_s(lambda m=model: rotorsim.modal(m, SPEEDS, MODES), REPEATS)
-            sparse = median_s(lambda m=model: rotorsim.modal(m, SPEEDS, MODES, dense=False), REPEATS)
+            reduced = median_wall(lambda m=model: rotorsim.modal(m, SPEEDS, MODES, reduced=True), REPEATS)
+            dense = median_wall(lambda m=model: rotorsim.modal(m, SPEEDS, MODES), REPEATS)
+            sparse = median_wall(lambda m=model: rotorsim.modal(m, SPEEDS, MODES, dense=False), REPEATS)
             row = (f"{label:40s} {model.n_dof:4d} {1e3 * reduced:10.1f} {1e3 * reduced / len(SPEEDS):9.2f} "
                    f"{1e3 * dense:9.1f} {1e3 * sparse:10.1f}")
             if isinstance(rs, str):

@@ -38,7 +38,7 @@ from rotorsim.eigen import RatioSolver, whirl_speeds
 from rotorsim.model import Disc, Material, Rotor, Section, Support
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from campbell_bench import machine, thread_ratio  # noqa: E402
+from campbell_bench import machine, median_time, thread_ratio  # noqa: E402
 
 ELEMENTS = (100, 1_000, 2_000, 5_000, 10_000)
 DIRECT_UP_TO = 2_000
@@ -68,12 +68,9 @@ def example2_geometry(elements: int) -> Rotor:
 
 
 def median_seconds(run, repeats: int = REPEATS):
-    result, times = run(), []
-    for _ in range(repeats):
-        start = time.perf_counter()
-        result = run()
-        times.append(time.perf_counter() - start)
-    return statistics.median(times), result
+    """(median wall s, last result) of ``repeats`` calls after a warm-up (``campbell_bench.median_time``)."""
+    (wall, _), result = median_time(run, repeats)
+    return float(wall), result
 
 
 def speeds(rotor: Rotor) -> np.ndarray:

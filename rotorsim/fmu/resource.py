@@ -76,6 +76,7 @@ from ..bearings import piecewise_cubic
 from ..simulation import observed_nodes
 from .errors import ResourceError
 from .parameters import FMUParameters
+from .variables import buffer_row_width
 
 MAGIC = b"ROTORFMU"
 VERSION = 4
@@ -177,7 +178,7 @@ def pack(model: Model, params: FMUParameters, observe, ports=(), buffer: int = 0
     observe, ports = observed_nodes(model, observe).tolist(), [int(i) for i in ports]
     if any(not 0 <= i < model.rotor.n_nodes for i in ports) or any(model.z_dof(i) is None for i in ports):
         raise ResourceError(f"ports must sit on free nodes in [0, {model.rotor.n_nodes}), got {ports}")
-    if not 0 <= buffer * (1 + 2 * len(observe)) <= MAX_BUFFER_VALUES:
+    if not 0 <= buffer * buffer_row_width(len(observe)) <= MAX_BUFFER_VALUES:
         raise ResourceError(f"buffer: expected 0 <= buffer (1 + 2 observed nodes) <= {MAX_BUFFER_VALUES}, got "
                             f"buffer = {buffer} with {len(observe)} observed nodes")
     body = _body(model, observe, ports, int(buffer))

@@ -19,6 +19,8 @@ _spec.loader.exec_module(clibs)
 class BuildCLibraries(build_ext):
     """build_ext for plain shared libraries: no Python init symbol, the platform's plain suffix."""
 
+    _own_flags = {lib.module: list(lib.cflags) for lib in clibs.LIBRARIES}
+
     def get_ext_filename(self, fullname):
         return str(Path(*fullname.split("."))) + clibs.SHARED_SUFFIX
 
@@ -26,7 +28,7 @@ class BuildCLibraries(build_ext):
         return ext.export_symbols
 
     def build_extension(self, ext):
-        ext.extra_compile_args = [*clibs.CFLAGS, *clibs.extra_cflags()]
+        ext.extra_compile_args = [*clibs.CFLAGS, *self._own_flags[ext.name], *clibs.extra_cflags()]
         super().build_extension(ext)
 
     def copy_extensions_to_source(self):

@@ -185,21 +185,34 @@ class StiffnessRoot:
     support_k: np.ndarray
     free: np.ndarray
 
+    def _entries(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, tuple[int, int]]:
+        """R's nonzero entries (rows, columns over all DOF, values) and its shape over all DOF: element e's
+        rows 2e (columns 2e..2e+3: 0, -a, 0, a) and 2e+1 (s times 2, l, -2, l), then one per spring."""
+        ne = len(self.l)
+        spring = np.flatnonzero(np.isfinite(self.support_k))
+        vals = np.empty((ne, 2, 4))
+        vals[:, 0, 0::2] = 0.0
+        vals[:, 0, 1], vals[:, 0, 3] = -self.a, self.a
+        vals[:, 1, 0], vals[:, 1, 2] = 2 * self.s, -2 * self.s
+        vals[:, 1, 1] = vals[:, 1, 3] = self.s * self.l
+        rows = np.concatenate([np.arange(2 * ne).repeat(4), 2 * ne + np.arange(len(spring))])
+        cols = np.concatenate([(2 * np.arange(ne)[:, None, None] + np.arange(4)).repeat(2, axis=1).ravel(),
+                               2 * self.support_nodes[spring]])
+        vals = np.concatenate([vals.ravel(), np.sqrt(self.support_k[spring])])
+        return rows, cols, vals, (2 * ne + len(spring), 2 * (ne + 1))
+
     def matrix(self) -> sp.csr_array:
         """R on the free DOF, shape (2 n_elements + springs, n_dof)."""
-        ne = len(self.l)
-        e = np.arange(ne)
-        zero = np.zeros(ne)
-        rows = np.repeat(np.arange(2 * ne), 4)
-        cols = np.repeat(2 * e, 8) + np.tile(np.arange(4), 2 * ne)
-        vals = np.stack([np.stack([zero, -self.a, zero, self.a], axis=1),
-                         self.s[:, None] * np.stack([2 + zero, self.l, -2 + zero, self.l], axis=1)], axis=1)
-        spring = np.isfinite(self.support_k)
-        rows = np.r_[rows, 2 * ne + np.arange(spring.sum())]
-        cols = np.r_[cols, 2 * self.support_nodes[spring]]
-        vals = np.r_[vals.ravel(), np.sqrt(self.support_k[spring])]
-        full = sp.coo_array((vals, (rows, cols)), shape=(2 * ne + spring.sum(), 2 * (ne + 1))).tocsc()
+        rows, cols, vals, shape = self._entries()
+        full = sp.coo_array((vals, (rows, cols)), shape=shape).tocsc()
         return sp.csr_array(full[:, self.free])
+
+    def dense(self) -> np.ndarray:
+        """R on the free DOF as a dense array (small models; each entry is set once)."""
+        rows, cols, vals, shape = self._entries()
+        full = np.zeros(shape)
+        full[rows, cols] = vals
+        return full[:, self.free]
 
 
 def stiffness_root(model: Model) -> StiffnessRoot:

@@ -110,7 +110,7 @@ def _branches(ratios: np.ndarray, whirl: np.ndarray, direction: str) -> tuple[Br
 
 def _ratio_grid(n_max: float, points: int, sign: float) -> np.ndarray:
     """n = 0 and geometric steps up to n_max: every branch gets points from low speed to the top."""
-    return sign * np.concatenate([[0.0], np.geomspace(n_max * 1e-3, n_max, points - 1)])
+    return sign * n_max * np.concatenate([[0.0], 10.0 ** np.linspace(-3.0, 0.0, points - 1)])
 
 
 #: Candidate ratios n 2^k tried per solver call while looking for the backward reach.

@@ -36,6 +36,8 @@ class CLibrary:
     folder: str
     sources: tuple[str, ...]
     headers: tuple[str, ...]
+    #: Flags after :data:`CFLAGS` for this library only.
+    cflags: tuple[str, ...] = ()
 
     @property
     def module(self) -> str:
@@ -64,7 +66,11 @@ AMB_FMU = CLibrary(
     "amb_fmu", "fmu/c", ("fmi2_frame.c", "fmi2_api.c", "fmi2_states.c", "amb_model.c"),
     ("internal.h", "fmi2_frame.h", "model.h", "fmi2Functions.h", "fmi2FunctionTypes.h", "fmi2TypesPlatform.h"))
 
-LIBRARIES = (ROTOR_FMU, AMB_FMU)
+#: The in-process eigenvalue kernel of the stacked ratio sweeps (rotorsim.kernels.symeig); -O3 vectorises
+#: its loops over interleaved matrices (gcc's -O2 leaves half of them scalar).
+SYMEIG = CLibrary("symeig", "kernels/c", ("symeig.c",), (), cflags=("-O3",))
+
+LIBRARIES = (ROTOR_FMU, AMB_FMU, SYMEIG)
 
 
 def extra_cflags() -> list[str]:

@@ -11,14 +11,21 @@ whose lambda <= 0 has no whirl speed at that ratio and is absent from the
 result.  The lowest whirl speeds are the largest lambda, the dominant
 eigenvalues of K^-1 (M - nG) (shift-invert about omega = 0).
 
-K^-1 is never formed from K's entries: :class:`~rotorsim.flexibility.Flexibility`
-applies it through the stiffness root (O(n_dof) per solve, ~1e-12 relative on the
-lowest whirl speeds of a 10,000-element shaft), prepared once per solver and
-reused for every ratio.  Small models (at most :data:`DENSE_LIMIT` DOF) then use dense LAPACK
-on L^T (M - nG) L with L L^T = K^-1 (:meth:`RatioSolver.speeds` stacks all
-ratios of a small model into one call), large ones ARPACK's Lanczos
-iteration, generalized mode with K^-1 and K y = R^T (R y) (no dense
-n_dof x n_dof array anywhere on that path).
+K^-1 is never formed from K's entries, which lose the lowest modes of a fine
+mesh to cancellation; everything starts from the stiffness root R (K = R^T R,
+:func:`~rotorsim.assembly.stiffness_root`).  Small models (at most
+:data:`DENSE_LIMIT` DOF) solve L^T (M - nG) L densely, with L = T^-1 for the
+triangle T of a QR factorization of R (K = T^T T, so L L^T = K^-1; a spring of
+1e100 N/m is a row sqrt(k) = 1e50 of R, where K's own Cholesky factor would
+fail).  :meth:`RatioSolver.speeds` solves all ratios of a model of at most
+:data:`STACK_LIMIT` DOF in one call of the compiled kernel
+:mod:`rotorsim.kernels.symeig` (docs/campbell-kernel.md), larger dense ones
+with LAPACK one ratio at a time.  Large models use ARPACK's Lanczos
+iteration, generalized mode, with K^-1 applied by
+:class:`~rotorsim.flexibility.Flexibility` (O(n_dof) per solve, ~1e-12
+relative on the lowest whirl speeds of a 10,000-element shaft) and
+K y = R^T (R y): no dense n_dof x n_dof array anywhere on that path; their
+sweeps use a reduced basis (:meth:`RatioSolver.reduced`).
 
 Examples
 --------
@@ -48,11 +55,12 @@ from threadpoolctl import threadpool_limits
 from .assembly import Model, stiffness_root
 from .errors import InputError
 from .flexibility import Flexibility
+from .kernels.symeig import Pencil
 from .ritz import RitzSweep, ritz_sweep
 
 #: Models with at most this many DOF are solved with dense LAPACK.
 DENSE_LIMIT = 600
-#: Dense sweeps of at most this many DOF solve all their ratios in one stacked LAPACK call.
+#: Dense sweeps of at most this many DOF solve all their ratios in one call of the compiled kernel.
 STACK_LIMIT = 128
 #: Relative accuracy asked of ARPACK (the Ritz values come out far more accurate).
 LANCZOS_TOL = 1e-10
@@ -121,16 +129,21 @@ class RatioSolver:
     def __init__(self, model: Model, dense: bool | None = None):
         self.model = model
         self.dense = model.n_dof <= DENSE_LIMIT if dense is None else dense
-        self._flex = Flexibility(stiffness_root(model))
-        n = model.n_dof
+        self._root, n = stiffness_root(model), model.n_dof
         if self.dense:
             with self._limited():
-                f = self._flex.solve(np.eye(n))
-                self._l = la.cholesky((f + f.T) / 2, lower=True, check_finite=False)
+                # K = T^T T from the QR factorization of the stiffness root (never from K's entries), so
+                # L = T^-1 has L L^T = K^-1.
+                t = np.linalg.qr(self._root.dense(), mode="r")
+                self._l = la.solve_triangular(t, np.eye(n), check_finite=False)
                 self._lm, self._lg = (self._l.T @ (a.toarray() @ self._l) for a in (model.M, model.G))
+            if n <= STACK_LIMIT:
+                self._pencil = Pencil(self._lm, self._lg)
+                self._norms = float(np.linalg.norm(self._lm)), float(np.linalg.norm(self._lg))
         else:
+            self._flex = Flexibility(self._root)
             self._kinv = sla.LinearOperator((n, n), matvec=self._flex.solve, dtype=float)
-            root = stiffness_root(model).matrix()   # K y = R^T (R y): a sparse product beats slicing here
+            root = self._root.matrix()   # K y = R^T (R y): a sparse product beats slicing here
             root_t = root.T.tocsr()
             self._k = sla.LinearOperator((n, n), matvec=lambda y: root_t @ (root @ y), dtype=float)
 
@@ -157,7 +170,7 @@ class RatioSolver:
     def speeds(self, ratios, modes: int) -> np.ndarray:
         """Whirl speeds only, (len(ratios), modes) ascending per row, NaN where a ratio has fewer.
 
-        Small dense models solve all ratios in one stacked LAPACK call.
+        Small dense models solve all ratios in one call of the compiled kernel.
         """
         ratios = np.asarray(ratios, dtype=float).ravel()
         modes = self._checked(modes)
@@ -187,28 +200,20 @@ class RatioSolver:
                [ 520.4, 2082.6]]), True)
         """
         modes = self._checked(modes)
+        flex = Flexibility(self._root) if self.dense else self._flex
         with small_calls():
-            return ritz_sweep(self.model.M, self.model.G, self._flex, self._exact, ratios, modes)
+            return ritz_sweep(self.model.M, self.model.G, flex, self._exact, ratios, modes)
 
     def _exact(self, n: float, count: int) -> tuple[np.ndarray, np.ndarray]:
         lam, vec, _ = self._eigen(n, min(count, self.model.n_dof - 2), vectors=True, tol=ANCHOR_TOL)
         return lam, vec
 
     def _stacked(self, ratios: np.ndarray, modes: int) -> np.ndarray:
-        """All ratios' eigenvalues in stacked LAPACK calls of at most 16 MB of matrices each."""
-        out = np.empty((len(ratios), modes))
-        chunk = max(1, 2**21 // self.model.n_dof**2)
-        norms = np.linalg.norm(self._lm), np.linalg.norm(self._lg)
-        for start in range(0, len(ratios), chunk):
-            n = ratios[start:start + chunk, None, None]
-            # L^T (M - nG) L built in one array (the broadcast expression's two temporaries cost as
-            # much as 20 of these eigenproblems); largest lambda first = ascending whirl speed.
-            pencil = np.multiply(n, self._lg)
-            np.subtract(self._lm, pencil, out=pencil)
-            lam = np.linalg.eigvalsh(pencil)[:, :-modes - 1:-1]
-            keep = self._positive(lam, norms[0] + np.abs(n[:, :, 0]) * norms[1])
-            out[start:start + chunk] = 1 / np.sqrt(np.where(keep, lam, np.nan))
-        return out
+        """All ratios' eigenvalues in one call of the compiled kernel (:mod:`rotorsim.kernels.symeig`),
+        which forms each L^T (M - nG) L itself; largest lambda first = ascending whirl speed."""
+        lam = self._pencil.largest(ratios, modes)
+        keep = self._positive(lam, self._norms[0] + np.abs(ratios[:, None]) * self._norms[1])
+        return 1 / np.sqrt(np.where(keep, lam, np.nan))
 
     def _limited(self):
         """:func:`small_calls` for models beyond the stacked size (whose matrices BLAS never threads:

@@ -364,10 +364,14 @@ class Rotor:
     @property
     def node_positions(self) -> np.ndarray:
         """Axial positions (m) of all nodes, left to right."""
-        edges = np.concatenate([[0.0], np.cumsum([s.length for s in self.sections])])
-        inner = [np.linspace(a, b, s.elements + 1)[1:]
-                 for a, b, s in zip(edges[:-1], edges[1:], self.sections, strict=True)]
-        return np.concatenate([[0.0], *inner])
+        out, start = [np.zeros(1)], 0.0
+        for s in self.sections:   # numpy.linspace(start, end, elements + 1)[1:], its arithmetic without its checks
+            end = start + s.length
+            inner = np.arange(1, s.elements + 1) * ((end - start) / s.elements) + start
+            inner[-1] = end
+            out.append(inner)
+            start = end
+        return np.concatenate(out)
 
     @property
     def n_nodes(self) -> int:

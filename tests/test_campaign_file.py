@@ -6,13 +6,19 @@ line with the closest valid name and exit 2, nothing written; values as lists, l
 logspace (numpy's definitions, written out here), uniform or normal draws from a seed; every
 variant validated like a rotor file, an invalid one a recorded row.
 """
+import contextlib
 import itertools
 import json
+from dataclasses import dataclass
 
 import numpy as np
 import pytest
 
+from rotorsim import load_rotor
+from rotorsim.assembly import assemble
 from rotorsim.campaign import load_campaign, run, variants
+from rotorsim.campaign.analyses import CriticalAnalysis
+from rotorsim.campbell import critical_speeds
 from rotorsim.cli import main
 
 ROTOR = """\
@@ -161,11 +167,44 @@ def test_pinned_support_stiffness_is_refused_and_wide_normal_draws_warned(tmp_pa
 
 
 @pytest.mark.filterwarnings("ignore::scipy.linalg.LinAlgWarning")
-def test_variant_that_breaks_the_linear_algebra_is_a_recorded_row(tmp_path):
-    """A stiffness of 1e100 N/m makes K indefinite in floating point (its Cholesky factor fails): that variant
-    is an error row naming the numerical failure, and the others (1e6, 1e10 N/m) are computed."""
+def test_a_stiffness_of_1e100_is_a_pinned_support(tmp_path):
+    """1e100 N/m springs: K's own Cholesky factor fails in floating point, but the ratio solver works from
+    a QR factorization of the stiffness root (sqrt(k) = 1e50 in a row), so that variant's critical speed
+    is the pinned-support rotor's, computed from a model without the springs."""
     path = write(tmp_path, SWEEP.replace("{ logspace = [5.0, 7.0, 3] }", "[1e6, 1e100, 1e10]"))
     table = run(load_campaign(path)).to_pydict()
+    assert table["status"] == ["ok", "ok", "ok"]
+    pinned = ROTOR.replace('type = "spring"\nk = 1e7', 'type = "pinned"')
+    assert pinned.count("pinned") == 2
+    (tmp_path / "pinned.toml").write_text(pinned)
+    reference = critical_speeds(assemble(load_rotor(tmp_path / "pinned.toml")), 1).forward[0]
+    assert table["forward_1"][1] == pytest.approx(reference, rel=1e-12)
+
+
+@dataclass(frozen=True)
+class _Singular:
+    """The critical-speed analysis, except that a variant whose first support has k = 5e6 N/m raises what
+    LAPACK raises on an exactly singular matrix (a real solve of one)."""
+
+    inner: CriticalAnalysis
+
+    def columns(self):
+        return self.inner.columns()
+
+    def evaluator(self):
+        return contextlib.nullcontext(self.evaluate)
+
+    def evaluate(self, rotor, scheme):
+        if rotor.supports[0].k == 5e6:
+            np.linalg.solve(np.zeros((2, 2)), np.ones(2))
+        return self.inner.evaluate(rotor, scheme)
+
+
+def test_variant_that_breaks_the_linear_algebra_is_a_recorded_row(tmp_path):
+    """A numerical failure in one variant's analysis (here LAPACK's on a singular matrix) is an error row
+    naming it, and the other variants are computed."""
+    campaign = load_campaign(write(tmp_path, SWEEP.replace("{ logspace = [5.0, 7.0, 3] }", "[1e6, 5e6, 1e10]")))
+    table = run(campaign, analysis=_Singular(CriticalAnalysis(1))).to_pydict()
     assert table["status"] == ["ok", "error", "ok"]
     assert table["error"][1].startswith("numerical failure (LinAlgError): ")
 

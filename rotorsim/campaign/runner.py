@@ -23,8 +23,8 @@ measured against.
 >>> table.column("error")[1].as_py()
 'support 1: k must be >= 0, got -5.0'
 
-A variant whose values break the linear algebra (a stiffness of 1e100 N/m:
-K is not definite in floating point) is an error row too.
+A variant whose values break the linear algebra (LAPACK on a singular
+matrix, ARPACK that does not converge) is an error row too.
 """
 from __future__ import annotations
 
@@ -56,7 +56,7 @@ def _row(campaign: Campaign, evaluate, variant: Variant) -> dict:
         results, status, error = evaluate(variant_rotor(campaign, variant), scheme), "ok", ""
     except RotorsimError as err:
         results, status, error = {}, "error", str(err)
-    except NUMERICAL_FAILURES as err:   # e.g. a stiffness so large that K is no longer definite in floats
+    except NUMERICAL_FAILURES as err:   # e.g. a singular matrix, or ARPACK without convergence
         results, status, error = {}, "error", f"numerical failure ({type(err).__name__}): {err}"
     return {"variant": variant.index, **variant.values, "scheme": scheme, **results, "status": status,
             "error": error, "wall_time": time.perf_counter() - start}

@@ -237,12 +237,19 @@ def ross_bearing(rs, rotor, support):
                              cyx=b.cyx)
 
 
-def ross_campbell(rs, rotor, speeds, frequencies: int, repeats: int):
-    """Median (wall, CPU) s of run_campbell and of build + run_campbell (fresh rotor each), last whirl table."""
-    run, total = [], []
+def ross_campbell(rs, rotor, speeds, frequencies: int, repeats: int, beside=None):
+    """Median (wall, CPU) s of run_campbell and of build + run_campbell (fresh rotor each), last whirl table,
+    and the results of ``beside()`` called right before each counted run (the paired rotorsim timing).
+
+    The machine's speed moves in phases of seconds (a block of rotorsim runs took 1.1 ms in one run of
+    this script and 6.4 ms in the next); ``beside`` times rotorsim in the phase of each ROSS run.
+    """
+    run, total, paired = [], [], []
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
-        for _ in range(repeats + 1):   # the first, a warm-up (numba compilation), is not counted
+        for i in range(repeats + 1):   # the first, a warm-up (numba compilation), is not counted
+            if i and beside is not None:
+                paired.append(beside())
             start = np.array([time.perf_counter(), time.process_time()])
             built = ross_rotor(rs, rotor)
             ready = np.array([time.perf_counter(), time.process_time()])
@@ -250,7 +257,7 @@ def ross_campbell(rs, rotor, speeds, frequencies: int, repeats: int):
             done = np.array([time.perf_counter(), time.process_time()])
             run.append(done - ready)
             total.append(done - start)
-    return np.median(run[1:], axis=0), np.median(total[1:], axis=0), wd, built.ndof
+    return np.median(run[1:], axis=0), np.median(total[1:], axis=0), wd, built.ndof, run[1:], paired
 
 
 # --- the table -------------------------------------------------------------------------------
@@ -286,7 +293,10 @@ def main() -> None:
         ross_note = f"ROSS column skipped: ross-rotordynamics not importable ({rs}); see the README's Performance"
     else:
         with one_thread():
-            t_ross, t_ross_all, wd, ndof = ross_campbell(rs, rotor, speeds, 2 * MODES, ROSS_REPEATS)
+            t_ross, t_ross_all, wd, ndof, each, beside = ross_campbell(
+                rs, rotor, speeds, 2 * MODES, ROSS_REPEATS,
+                beside=lambda: median_wall(lambda: campbell(consistent, MODES, points=POINTS)))
+        paired = [r[0] / b for r, b in zip(each, beside, strict=True)]
         rows.append((f"ROSS {rs.__version__} run_campbell, one thread", 2 * ndof, t_ross))
         rows.append((f"ROSS {rs.__version__} build + run_campbell, one thread", 2 * ndof, t_ross_all))
         wide = campbell_by_speed(assemble(rotor), speeds[[0, -1]], 2 * MODES)
@@ -294,7 +304,10 @@ def main() -> None:
         got = np.sort(wd[[0, -1]], axis=1)
         ross_note = (f"ROSS vs rotorsim, {2 * MODES} lowest whirl speeds at Omega = 0 and {speeds[-1]:.0f} rad/s: "
                      f"max relative difference {np.max(np.abs(got / ref - 1)):.1e} "
-                     f"(pinned ends as {PIN_STIFFNESS:.0e} N/m bearings; ROSS medians of {ROSS_REPEATS})")
+                     f"(pinned ends as {PIN_STIFFNESS:.0e} N/m bearings; ROSS medians of {ROSS_REPEATS})\n"
+                     f"paired in time (each ROSS run_campbell against the median of {REPEATS} campbell(model), "
+                     f"consistent, right before it): x ROSS {', '.join(f'{r:.0f}' for r in paired)}, "
+                     f"median {statistics.median(paired):.0f} (issue 14: >= 1000)")
     print()
     print(f"{'method':<52} {'size':>5} {'wall ms':>9} {'CPU ms':>9} {'x real':>7} {'x ROSS':>7} "
           f"{'x real':>7} {'x ROSS':>7}")

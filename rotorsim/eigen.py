@@ -19,8 +19,10 @@ triangle T of a QR factorization of R (K = T^T T, so L L^T = K^-1; a spring of
 1e100 N/m is a row sqrt(k) = 1e50 of R, where K's own Cholesky factor would
 fail).  :meth:`RatioSolver.speeds` solves all ratios of a model of at most
 :data:`STACK_LIMIT` DOF in one call of the compiled kernel
-:mod:`rotorsim.kernels.symeig` (docs/campbell-kernel.md), larger dense ones
-with LAPACK one ratio at a time.  Large models use ARPACK's Lanczos
+:mod:`rotorsim.kernels.symeig` (docs/campbell-kernel.md); a larger dense model
+sweeps 16 ratios or more from a reduced basis with LAPACK's exact modes at its
+anchors (at least :data:`SWEEP_REDUCED_DOF` DOF), fewer one ratio at a time with
+LAPACK.  Large models use ARPACK's Lanczos
 iteration, generalized mode, with K^-1 applied by
 :class:`~rotorsim.flexibility.Flexibility` (O(n_dof) per solve, ~1e-12
 relative on the lowest whirl speeds of a 10,000-element shaft) and
@@ -53,7 +55,7 @@ import scipy.sparse.linalg as sla
 from threadpoolctl import threadpool_limits
 
 from .assembly import Model, stiffness_root
-from .errors import InputError
+from .errors import InputError, SimulationError
 from .flexibility import Flexibility
 from .kernels.symeig import Pencil
 from .ritz import RitzSweep, ritz_sweep
@@ -62,6 +64,10 @@ from .ritz import RitzSweep, ritz_sweep
 DENSE_LIMIT = 600
 #: Dense sweeps of at most this many DOF solve all their ratios in one call of the compiled kernel.
 STACK_LIMIT = 128
+#: Dense models of at least this many DOF sweep at least SWEEP_REDUCED_RATIOS ratios by reduced basis
+#: (one LAPACK solve per ratio costs 2 ms at 200 DOF, 18 ms at 600; the reduced basis 30-60 ms in all).
+SWEEP_REDUCED_DOF = 200
+SWEEP_REDUCED_RATIOS = 16
 #: Relative accuracy asked of ARPACK (the Ritz values come out far more accurate).
 LANCZOS_TOL = 1e-10
 #: ARPACK's accuracy at the anchors of a reduced-basis sweep (their residuals must pass the 1e-10 check).
@@ -157,10 +163,11 @@ class RatioSolver:
         return RatioWhirl(float(n), 1 / np.sqrt(lam[order]), _scaled(vec[:, order], self.model))
 
     def sweep(self, ratios, modes: int) -> list[RatioWhirl]:
-        """:meth:`solve` at each ratio in ``ratios``; on the sparse path from one reduced basis."""
-        if self.dense:
-            return [self.solve(n, modes) for n in np.asarray(ratios, dtype=float).ravel()]
-        got = self.reduced(ratios, modes)
+        """:meth:`solve` at each ratio in ``ratios``; from one reduced basis where :meth:`_reduced_sweep` takes it."""
+        ratios = np.asarray(ratios, dtype=float).ravel()
+        got = self._reduced_sweep(ratios, modes)
+        if got is None:
+            return [self.solve(n, modes) for n in ratios]
         whirl = []
         for n, speeds, y in zip(got.ratios, got.speeds, got.coefficients, strict=True):
             keep = np.isfinite(speeds)
@@ -170,14 +177,16 @@ class RatioSolver:
     def speeds(self, ratios, modes: int) -> np.ndarray:
         """Whirl speeds only, (len(ratios), modes) ascending per row, NaN where a ratio has fewer.
 
-        Small dense models solve all ratios in one call of the compiled kernel.
+        Small dense models solve all ratios in one call of the compiled kernel, sweeps of larger ones
+        by reduced basis where :meth:`_reduced_sweep` takes it, the rest one ratio at a time.
         """
         ratios = np.asarray(ratios, dtype=float).ravel()
         modes = self._checked(modes)
         if self.dense and self.model.n_dof <= STACK_LIMIT:
             return self._stacked(ratios, modes)
-        if not self.dense:
-            return self.reduced(ratios, modes).speeds
+        got = self._reduced_sweep(ratios, modes)
+        if got is not None:
+            return got.speeds
         out = np.full((len(ratios), modes), np.nan)
         with self._limited():
             lams = [self._eigen(n, modes, vectors=False) for n in ratios]
@@ -185,6 +194,24 @@ class RatioSolver:
             lam = lam[self._positive(lam, scale)]
             out[i, :len(lam)] = np.sort(1 / np.sqrt(lam))
         return out
+
+    def _reduced_sweep(self, ratios: np.ndarray, modes: int) -> RitzSweep | None:
+        """The sweep by reduced basis, or None where it is not taken.
+
+        The sparse path always takes it.  A dense model of at least :data:`SWEEP_REDUCED_DOF` DOF takes it
+        for :data:`SWEEP_REDUCED_RATIOS` ratios or more, with exact LAPACK modes at its anchors: 4-30x
+        faster than one LAPACK solve per ratio at 200-600 DOF, every returned speed residual-checked.  Where
+        the check cannot pass (a basis that nearly fills a coarse model: rounding in the residuals near
+        1e-10 of the largest eigenvalue) it gives None and the ratios are solved one by one.
+        """
+        if not self.dense:
+            return self.reduced(ratios, modes)
+        if self.model.n_dof < SWEEP_REDUCED_DOF or len(ratios) < SWEEP_REDUCED_RATIOS:
+            return None
+        try:
+            return self.reduced(ratios, modes)
+        except SimulationError:
+            return None
 
     def reduced(self, ratios, modes: int) -> RitzSweep:
         """Whirl speeds at ``ratios`` by reduced basis (:mod:`rotorsim.ritz`), each residual-checked.

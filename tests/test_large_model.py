@@ -23,7 +23,7 @@ import pytest
 import scipy.sparse as sp
 from threadpoolctl import threadpool_info, threadpool_limits
 
-from rotorsim import ritz
+from rotorsim import eigen, ritz
 from rotorsim.assembly import assemble, stiffness_root
 from rotorsim.eigen import RatioSolver, small_calls
 from rotorsim.elements import SCHEMES
@@ -221,3 +221,40 @@ def test_small_calls_restore_the_callers_blas_threads():
         with small_calls():
             assert threads() == {1}
         assert threads() == {2}
+
+
+def test_dense_sweeps_of_mid_size_models_take_the_reduced_basis():
+    """A 150-element model (300 DOF, dense) sweeps 40 ratios from one reduced basis with LAPACK's exact modes
+    at its anchors (its RitzSweep is what speeds() returns), and every speed and shape equals the per-ratio
+    LAPACK solve: speeds to 1e-9, shapes to 1e-6 (each is the same unit-scaled mode)."""
+    model = assemble(example2_geometry(150))
+    solver = RatioSolver(model)
+    ratios = np.linspace(-3.0, 3.0, 40)
+    assert solver.dense and model.n_dof >= eigen.SWEEP_REDUCED_DOF
+    got = solver._reduced_sweep(ratios, 6)
+    assert isinstance(got, ritz.RitzSweep) and np.nanmax(got.residuals) < ritz.RESIDUAL_TOL
+    speeds, sweep = solver.speeds(ratios, 6), solver.sweep(ratios, 6)
+    np.testing.assert_array_equal(speeds, got.speeds)
+    for i, n in enumerate(ratios):
+        direct = solver.solve(n, 6)
+        np.testing.assert_allclose(speeds[i], direct.speeds, rtol=1e-9, err_msg=f"n = {n}")
+        np.testing.assert_allclose(sweep[i].shapes, direct.shapes, atol=1e-6, err_msg=f"n = {n}")
+    assert solver._reduced_sweep(ratios[:eigen.SWEEP_REDUCED_RATIOS - 1], 6) is None   # few ratios: one by one
+
+
+def test_a_reduced_sweep_that_cannot_pass_its_check_falls_back_to_one_solve_per_ratio(monkeypatch):
+    """Where the reduced basis raises (its residual check cannot pass), a dense model's sweep is solved ratio
+    by ratio with LAPACK instead: the same speeds as solve() at each ratio, and no error."""
+    model = assemble(example2_geometry(150))
+    solver = RatioSolver(model)
+    calls = []
+
+    def failing(ratios, modes):
+        calls.append(len(ratios))
+        raise SimulationError("relative eigen-residual 2e-10 > 1e-10 at ratio n = 1", "reduced basis")
+    monkeypatch.setattr(solver, "reduced", failing)
+    ratios = np.linspace(-2.0, 2.0, 20)
+    speeds = solver.speeds(ratios, 4)
+    assert calls == [20]
+    for i, n in enumerate(ratios):
+        np.testing.assert_allclose(speeds[i], solver.solve(n, 4).speeds, rtol=1e-12)

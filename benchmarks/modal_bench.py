@@ -36,6 +36,8 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 from campbell_bench import import_ross, machine, median_wall, ross_rotor  # noqa: E402
 
 import rotorsim  # noqa: E402
+from rotorsim import modal_reduced  # noqa: E402
+from rotorsim.modal import _FirstOrder  # noqa: E402
 from rotorsim.model import BearingTable, Rotor, Support  # noqa: E402
 
 REPEATS, ROSS_REPEATS, MODES = 5, 3, 4
@@ -60,6 +62,19 @@ def ross_modal(rs, rotor: Rotor):
     return seconds, last[-1]
 
 
+def eigenvalue_floors(model) -> tuple[tuple[int, float], tuple[int, float]]:
+    """(states, median s) of the eigenvalue problems alone, all 50 speeds in one numpy.linalg.eigvals call:
+    the dense path's inverse forms A^-1 B, and problems of the reduced path's projected size 2p (its basis
+    size at these speeds; random real matrices of that size, whose cost is the QR iteration's, as the
+    projected ones')."""
+    solver = _FirstOrder(model, doubled_form=not model.is_isotropic, dense=True)
+    forms = np.stack([solver.inverse_form(float(w))[0] for w in SPEEDS])
+    dense = median_wall(lambda: np.linalg.eigvals(forms), REPEATS)
+    states = 2 * modal_reduced.reduced_sweep(solver, SPEEDS, MODES).basis_size
+    projected = np.random.default_rng(0).standard_normal((len(SPEEDS), states, states)).astype(forms.dtype)
+    return (forms.shape[1], dense), (states, median_wall(lambda: np.linalg.eigvals(projected), REPEATS))
+
+
 def same_rotor(mine, theirs) -> str:
     """Largest relative differences of the MODES lowest damped frequencies and their log decrements."""
     wd, log_dec = np.asarray(theirs.wd), np.asarray(theirs.log_dec)
@@ -80,6 +95,7 @@ def main() -> None:
     print(f"machine: {machine('' if isinstance(rs, str) else rs.__version__)}")
     print(f"{'bearings':40s} {'DOF':>4s} {'reduced ms':>10s} {'ms/speed':>9s} {'dense ms':>9s} {'sparse ms':>10s} "
           f"{'ROSS ms':>9s} {'red. x':>7s} {'dense x':>8s}  same rotor (top speed, max relative difference)")
+    floors = []
     with threadpool_limits(limits=1, user_api="blas"):
         for label, table in BEARINGS.items():
             bearing_rotor = replace(rotor, supports=tuple(Support(s.at, "bearing", bearing=table)
@@ -97,7 +113,15 @@ def main() -> None:
             mine = rotorsim.modal(model, SPEEDS, MODES, reduced=True)[-1]   # the reduced path's top speed
             print(f"{row} {1e3 * t_ross:9.0f} {t_ross / reduced:7.1f} {t_ross / dense:8.1f}  "
                   f"{same_rotor(mine, top)}")
+            floors.append((label, t_ross, *eigenvalue_floors(model)))
     print("issue 14: the bearing rotor's modal at 50 speeds >= 100x ROSS run_modal")
+    if floors:
+        print("the eigenvalue calls alone (numpy.linalg.eigvals of all 50 speeds' matrices, stacked; median of "
+              f"{REPEATS}), and ROSS's time over them, the most either path could reach:")
+    for label, t_ross, (size, t_dense), (states, t_reduced) in floors:
+        print(f"  {label}: dense path, {size} states a speed: {1e3 * t_dense:.1f} ms, ROSS / that = "
+              f"{t_ross / t_dense:.0f}; reduced path, {states} states a speed: {1e3 * t_reduced:.1f} ms, "
+              f"ROSS / that = {t_ross / t_reduced:.0f}")
 
 
 if __name__ == "__main__":

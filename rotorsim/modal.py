@@ -211,13 +211,17 @@ class _FirstOrder:
         cost ~60 % more than the values, and only the reported modes of the
         (z, conj z) system need a shape.
         """
+        a, matrices = self.inverse_form(speed)
+        mu = la.eigvals(a, check_finite=False)
+        with np.errstate(divide="ignore"):
+            return 1 / mu, matrices
+
+    def inverse_form(self, speed: float) -> tuple[np.ndarray, tuple[np.ndarray, np.ndarray, np.ndarray]]:
+        """The dense A^-1 B = [[-K^-1 D, -K^-1 M], [I, 0]] at ``speed`` and the (K, D, M) it came from."""
         k, d, m = self._dense_matrices(speed)
         n = k.shape[0]
         kinv_d, kinv_m = np.split(la.solve(k, np.hstack([d, m]), check_finite=False), 2, axis=1)
-        a = np.block([[-kinv_d, -kinv_m], [np.eye(n), np.zeros((n, n))]])
-        mu = la.eigvals(a, check_finite=False)
-        with np.errstate(divide="ignore"):
-            return 1 / mu, (k, d, m)
+        return np.block([[-kinv_d, -kinv_m], [np.eye(n), np.zeros((n, n))]]), (k, d, m)
 
     def dense_shapes(self, matrices: tuple[np.ndarray, np.ndarray, np.ndarray], s: np.ndarray) -> np.ndarray:
         """Shapes of the roots ``s`` as W = [Z_a; Z_b] (doubled) or Z (z form), one column per root:

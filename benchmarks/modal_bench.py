@@ -116,12 +116,12 @@ def main() -> None:
             floors.append((label, t_ross, *eigenvalue_floors(model)))
     print("issue 14: the bearing rotor's modal at 50 speeds >= 100x ROSS run_modal")
     if floors:
-        print("the eigenvalue calls alone (numpy.linalg.eigvals of all 50 speeds' matrices, stacked; median of "
-              f"{REPEATS}), and ROSS's time over them, the most either path could reach:")
+        print("the eigenvalue calls alone (numpy.linalg.eigvals, all 50 speeds stacked; median of "
+              f"{REPEATS}), and ROSS's time over them: about the most either path could reach")
     for label, t_ross, (size, t_dense), (states, t_reduced) in floors:
-        print(f"  {label}: dense path, {size} states a speed: {1e3 * t_dense:.1f} ms, ROSS / that = "
-              f"{t_ross / t_dense:.0f}; reduced path, {states} states a speed: {1e3 * t_reduced:.1f} ms, "
-              f"ROSS / that = {t_ross / t_reduced:.0f}")
+        print(f"  {label}: dense path, its {size}-state inverse forms: {1e3 * t_dense:.1f} ms, ROSS / that = "
+              f"{t_ross / t_dense:.0f}; reduced path, 50 random matrices of its projected size {states}: "
+              f"{1e3 * t_reduced:.1f} ms, ROSS / that = {t_ross / t_reduced:.0f}")
 
 
 if __name__ == "__main__":

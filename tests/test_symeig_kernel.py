@@ -113,3 +113,13 @@ def test_any_pencil_agrees_with_lapack(n, seed, spread):
     a = symmetric(rng, n) * 10.0**spread
     b = symmetric(rng, n) * 10.0 ** rng.uniform(-12, 12)
     assert_agree(a, b, rng.uniform(-3, 3, 9) * 10.0 ** rng.uniform(-6, 6, 9), rng.integers(1, n + 1))
+
+
+def test_a_missing_kernel_is_a_clear_error(monkeypatch):
+    """A source checkout without the install-time build: one line saying how to build it, not a ctypes trace."""
+    from rotorsim.errors import SimulationError
+    from rotorsim.kernels import symeig
+
+    monkeypatch.setattr(symeig, "_LIBRARY", OSError("symeig.so: cannot open shared object file"))
+    with pytest.raises(SimulationError, match=r"symeig\.so is not built .*pip install -e \."):
+        Pencil(np.eye(2), np.eye(2))

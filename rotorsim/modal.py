@@ -212,9 +212,7 @@ class _FirstOrder:
         (z, conj z) system need a shape.
         """
         a, matrices = self.inverse_form(speed)
-        mu = la.eigvals(a, check_finite=False)
-        with np.errstate(divide="ignore"):
-            return 1 / mu, matrices
+        return _roots(np.linalg.eigvals(a)), matrices
 
     def inverse_form(self, speed: float) -> tuple[np.ndarray, tuple[np.ndarray, np.ndarray, np.ndarray]]:
         """The dense A^-1 B = [[-K^-1 D, -K^-1 M], [I, 0]] at ``speed`` and the (K, D, M) it came from."""
@@ -315,15 +313,50 @@ def _sweep(model: Model, speeds: np.ndarray, modes: int, dense: bool | None,
     if reduced:
         from . import modal_reduced  # here: it builds on this module
         return modal_reduced.reduced_sweep(solver, speeds, modes).results
+    if dense:
+        return _dense_sweep(solver, speeds, modes)
     return tuple(_at_speed(solver, float(w), modes, dense) for w in speeds)
+
+
+def _roots(mu: np.ndarray) -> np.ndarray:
+    """The roots s = 1/mu of the inverse form's eigenvalues mu (an infinite root where mu = 0)."""
+    with np.errstate(divide="ignore"):
+        return 1 / mu
+
+
+#: The dense sweep stacks at most this many bytes of inverse forms into one LAPACK call.
+STACK_BYTES = 2**24
+
+
+def _dense_sweep(solver: _FirstOrder, speeds: np.ndarray, modes: int) -> tuple[ModalResult, ...]:
+    """:func:`_at_speed` on the dense path at every speed, the eigenvalues of up to :data:`STACK_BYTES` of
+    inverse forms in one stacked numpy.linalg.eigvals call (the same LAPACK routine as a call a speed, which
+    took 1.5x as long at 104 states)."""
+    results: list[ModalResult] = []
+    start, per = 0, 0
+    while start < len(speeds):
+        forms = [solver.inverse_form(float(speeds[start]))]
+        per = per or max(1, STACK_BYTES // forms[0][0].nbytes)
+        forms += [solver.inverse_form(float(w)) for w in speeds[start + 1:start + per]]
+        mu = np.linalg.eigvals(np.stack([a for a, _ in forms]))
+        results += [_dense_result(solver, float(w), _roots(m), matrices, modes)
+                    for w, m, (_, matrices) in zip(speeds[start:start + per], mu, forms, strict=True)]
+        start += per
+    return tuple(results)
+
+
+def _dense_result(solver: _FirstOrder, speed: float, s: np.ndarray,
+                  matrices: tuple[np.ndarray, np.ndarray, np.ndarray], modes: int) -> ModalResult:
+    """The modes at ``speed`` from all its roots ``s`` and the (K, D, M) they came from."""
+    s = _snapped(s)
+    found = _modes(solver, s, lambda pick: solver.dense_shapes(matrices, s[pick]), modes)
+    return ModalResult(speed, found, bool(np.all(s[np.isfinite(s)].real <= 0)))
 
 
 def _at_speed(solver: _FirstOrder, speed: float, modes: int, dense: bool) -> ModalResult:
     if dense:
         s, matrices = solver.dense_roots(speed)
-        s = _snapped(s)
-        found = _modes(solver, s, lambda pick: solver.dense_shapes(matrices, s[pick]), modes)
-        return ModalResult(speed, found, bool(np.all(s[np.isfinite(s)].real <= 0)))
+        return _dense_result(solver, speed, s, matrices, modes)
     count = 2 * modes + 4
     while True:
         s, shapes = solver.sparse_roots(speed, count)

@@ -269,8 +269,8 @@ static void largest(const Tridiagonals *t, double *restrict out, double *restric
 /* out (m x k): the k largest eigenvalues, descending, of A - ratios[i] B for each of the m ratios; A and B
  * are n x n, row-major, symmetric (their lower triangles are read).  A matrix with a non-finite entry gets
  * NaN.  Returns 0, or -1 for bad sizes (n < 1, k < 1 or k > n) or no memory (out untouched). */
-CLONES EXPORT int rotorsim_pencil_largest(int n, int m, int k, const double *A, const double *B, const double *ratios,
-                                   double *out) {
+CLONES EXPORT int rotorsim_pencil_largest(int n, int m, int k, const double *A, const double *B,
+                                          const double *ratios, double *out) {
     if (n < 1 || k < 1 || k > n || m < 0) return -1;
     const size_t nn = (size_t)n * n, nl = (size_t)n * L;
     double *work = malloc(sizeof(double) * (nn * L + 4 * nl + 2 * (size_t)n * W + 2 * (size_t)m * n + 4 * (size_t)m));
@@ -321,7 +321,7 @@ CLONES EXPORT int rotorsim_pencil_largest(int n, int m, int k, const double *A, 
                 diag[(size_t)j * n + i] = d[(size_t)i * L + l];
                 off2[(size_t)j * n + i] = e2;
             }
-            const double size = fmax(fabs(lo), fabs(hi));   /* smallest pivot (LAPACK's pivmin); the rounding */
+            const double size = fmax(fabs(lo), fabs(hi));   /* LAPACK's pivmin; widen by the rounding */
             pivmin[j] = piv * DBL_MIN;
             low[j] = lo - 2.0 * DBL_EPSILON * size - pivmin[j];
             high[j] = hi + 2.0 * DBL_EPSILON * size + pivmin[j];

@@ -30,7 +30,7 @@ solves the (z, conj z) system in its real form q = [Re z; Im z] (the same
 system; real LAPACK is about 3x faster than complex).  Both paths
 work on the inverse form A^-1 B x = x / s (B = diag(I, M2)), whose dominant
 eigenvalues are the lowest modes: small models with dense LAPACK
-(scipy.linalg.eigvals of the whole matrix), large ones with ARPACK
+(numpy.linalg.eigvals of the whole matrix, many speeds in one stacked call), large ones with ARPACK
 (shift-invert about s = 0: A^-1 needs only K2^-1, a sparse LU).  The dense path computes
 eigenvalues only and the shapes of the reported (z, conj z) modes afterwards, by inverse
 iteration on s^2 M + s D + K (the whole eigenvector matrix would cost ~60 % more).
@@ -330,8 +330,8 @@ STACK_BYTES = 2**24
 
 def _dense_sweep(solver: _FirstOrder, speeds: np.ndarray, modes: int) -> tuple[ModalResult, ...]:
     """:func:`_at_speed` on the dense path at every speed, the eigenvalues of up to :data:`STACK_BYTES` of
-    inverse forms in one stacked numpy.linalg.eigvals call (the same LAPACK routine as a call a speed, which
-    took 1.5x as long at 104 states)."""
+    inverse forms in one stacked numpy.linalg.eigvals call (the same LAPACK routine as a call a speed: 5-30 %
+    faster on 50 speeds of the benchmark rotors, 52 and 104 states)."""
     results: list[ModalResult] = []
     start, per = 0, 0
     while start < len(speeds):

@@ -110,6 +110,12 @@ def small_calls():
     return threadpool_limits(limits=1, user_api="blas")
 
 
+def _frobenius(a: np.ndarray) -> float:
+    """||a||_F without overflow (a spring of 1e-300 N/m gives entries near 1e300: their squares overflow)."""
+    big = float(np.abs(a).max(initial=0.0))
+    return big * float(np.linalg.norm(a / big)) if big > 0 else 0.0
+
+
 def _scaled(shapes: np.ndarray, model: Model) -> np.ndarray:
     """Each column divided by its largest z (by its largest slope if it has no displacement)."""
     z_rows = np.flatnonzero(model.free % 2 == 0)
@@ -145,7 +151,7 @@ class RatioSolver:
                 self._lm, self._lg = (self._l.T @ (a.toarray() @ self._l) for a in (model.M, model.G))
             if n <= STACK_LIMIT:
                 self._pencil = Pencil(self._lm, self._lg)
-                self._norms = float(np.linalg.norm(self._lm)), float(np.linalg.norm(self._lg))
+                self._norms = _frobenius(self._lm), _frobenius(self._lg)
         else:
             self._flex = Flexibility(self._root)
             self._kinv = sla.LinearOperator((n, n), matvec=self._flex.solve, dtype=float)
@@ -265,7 +271,7 @@ class RatioSolver:
             got = la.eigh(c, subset_by_index=[size - modes, size - 1], eigvals_only=not vectors,
                           check_finite=False)
             lam, vec = got if vectors else (got, None)
-            return lam, None if vec is None else self._l @ vec, la.norm(c)
+            return lam, None if vec is None else self._l @ vec, _frobenius(c)
         size = self.model.n_dof
         if modes >= size - 1:
             raise InputError(f"the sparse path needs modes < n_dof - 1 = {size - 1}, got {modes}; use dense=True",

@@ -166,7 +166,6 @@ def test_pinned_support_stiffness_is_refused_and_wide_normal_draws_warned(tmp_pa
         "values below 0; those variants will be error rows\n"
 
 
-@pytest.mark.filterwarnings("ignore::scipy.linalg.LinAlgWarning")
 def test_a_stiffness_of_1e100_is_a_pinned_support(tmp_path):
     """1e100 N/m springs: K's own Cholesky factor fails in floating point, but the ratio solver works from
     a QR factorization of the stiffness root (sqrt(k) = 1e50 in a row), so that variant's critical speed

@@ -279,9 +279,9 @@ CLONES EXPORT int rotorsim_pencil_largest(int n, int m, int k, const double *A, 
     double *diag = ee + (size_t)n * W, *off2 = diag + (size_t)m * n, *low = off2 + (size_t)m * n, *high = low + m;
     double *pivmin = high + m, *scale = pivmin + m;
     for (int first = 0; first < m; first += L) {
-        double r[L], big[L], finite[L];
+        double ratio[L], big[L], finite[L];
         for (int l = 0; l < L; l++) {   /* lanes past the last ratio repeat the first of this block */
-            r[l] = ratios[first + (first + l < m ? l : 0)];
+            ratio[l] = ratios[first + (first + l < m ? l : 0)];
             big[l] = 0.0;
             finite[l] = 1.0;
         }
@@ -290,7 +290,7 @@ CLONES EXPORT int rotorsim_pencil_largest(int n, int m, int k, const double *A, 
                 const double ac = A[(size_t)i * n + c], bc = B[(size_t)i * n + c];
                 double *to = a + ((size_t)i * n + c) * L;
                 for (int l = 0; l < L; l++) {
-                    const double x = ac - r[l] * bc;
+                    const double x = ac - ratio[l] * bc;
                     to[l] = x;
                     big[l] = fabs(x) > big[l] ? fabs(x) : big[l];
                     finite[l] = fabs(x) <= DBL_MAX ? finite[l] : 0.0;   /* false for NaN and infinities */

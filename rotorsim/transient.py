@@ -79,7 +79,7 @@ def _lapack_rows(a) -> np.ndarray:
     return np.concatenate([np.zeros((KD, ab.shape[1]), dtype=complex), ab])
 
 
-class _Stepper:
+class Stepper:
     """Newmark average-acceleration steps of one model (see the module docstring)."""
 
     def __init__(self, model: Model, dt: float):
@@ -165,12 +165,12 @@ class NumpyEngine:
         renew = _slope_changes(request, points, slopes, piece)
         sample_at = {int(k): n for n, k in enumerate(np.searchsorted(t, samples))}
         recorder = _Recorder(request, len(samples))
-        stepper = BearingStepper(model, speed) if model.bearings else _Stepper(model, request.dt)
+        stepper = BearingStepper(model, speed) if model.bearings else Stepper(model, request.dt)
         z = np.zeros(model.n_dof, dtype=complex)
         v = np.zeros_like(z)
         if request.initial is not None:   # the request's initial state instead of rest
             z, v = (x.copy() for x in request.initial)
-        weight = _weight(request)
+        weight = weight_force(request)
         f = weight.copy()
         f[dofs] += forces[:, 0]
         a = stepper.initial_accel(f, speed[0], accel[0], z, v, 0)
@@ -194,7 +194,7 @@ class NumpyEngine:
         return recorder.result(samples)
 
 
-def _weight(request: RunRequest) -> np.ndarray:
+def weight_force(request: RunRequest) -> np.ndarray:
     """The constant force of the request's gravity on the free DOF (:func:`rotorsim.static.gravity_load`)."""
     model = request.model
     if not request.gravity:
@@ -212,7 +212,7 @@ def _slope_changes(request: RunRequest, points, slopes, piece) -> dict[int, tupl
     speed, angle = profile.speed(at), profile.angle(at)
     dofs, forces = _force_table(request, speed, slope, angle)
     renew = {}
-    weight = _weight(request)
+    weight = weight_force(request)
     for j, i in enumerate(changed):
         f = weight.copy()
         f[dofs] += forces[:, j]

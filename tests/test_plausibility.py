@@ -67,8 +67,9 @@ def test_each_range_warns_with_item_value_and_slip(old, new, kind, expected, tmp
 
 
 def test_bundled_rotors_give_no_warning():
-    """Every rotor file under verification/cases (campaign files aside) is a real machine: no warning."""
-    rotors = [p for p in sorted(Path("verification/cases").glob("*.toml")) if not p.name.endswith(".campaign.toml")]
+    """Every rotor file under verification/cases (campaign and drive files aside) is a real machine: no warning."""
+    rotors = [p for p in sorted(Path("verification/cases").glob("*.toml"))
+              if not p.name.endswith((".campaign.toml", ".drive.toml"))]
     assert len(rotors) >= 5
     for path in rotors:
         assert _warnings_of(path) == [], path

@@ -9,7 +9,7 @@ from rotorsim.model import Damping
 from rotorsim.profiles import SpeedProfile
 from rotorsim.response import steady_response
 from rotorsim.simulation import RunRequestError
-from rotorsim.transient import _Stepper, simulate
+from rotorsim.transient import Stepper, simulate
 
 CASE = "verification/cases/ganguly2016-ex2-m12.toml"
 
@@ -70,7 +70,7 @@ def test_energy_balance_with_acceleration_term(model):
     whole work."""
     undamped = assemble(load_rotor(CASE))
     h, rate = 1e-5, 2.0e4
-    stepper = _Stepper(undamped, h)
+    stepper = Stepper(undamped, h)
     K, M, G = undamped.K, undamped.M, undamped.G
     n = undamped.n_dof
     # Start in forward whirl of mode 2 (z = Z, v = j w Z): the term's power keeps one sign.
@@ -102,13 +102,13 @@ def test_acceleration_term_vanishes_at_constant_speed(model, monkeypatch):
     is the formulation's) and the ramp rate (1000 rad/s^2) inside the ramp, steps ending on a breakpoint
     included."""
     seen = []
-    original = _Stepper.step
+    original = Stepper.step
 
     def spy(self, z, v, a, f, speed, accel, h=None, k=0):
         seen.append((speed, accel))
         return original(self, z, v, a, f, speed, accel, h, k)
 
-    monkeypatch.setattr(_Stepper, "step", spy)
+    monkeypatch.setattr(Stepper, "step", spy)
     profile = SpeedProfile(np.array([0.0, 0.07, 0.1, 0.17]), np.array([200.0, 200.0, 230.0, 230.0]))
     simulate(model, profile, [Unbalance(0.2, 1e-4)], dt=1e-3, observe=[4])
     t = np.arange(1, len(seen) + 1) * 1e-3

@@ -214,6 +214,23 @@ class Session:
             rrlog.log_steady(self.log, report)
             self.log.document("report", "steady-response report", f"```\n{text}\n```")
 
+    def record_drive(self, drive, result, verdict, node: int, criticals) -> None:
+        """A torque-driven run (the latest :meth:`record_run`): its torques, power and verdict, and with --plot
+        the figure ``<stem>-drive.png`` (speed, torque and |z| at ``node`` against time)."""
+        from .drive_cmds import drive_doc, verdict_lines
+        doc = drive_doc(drive, result, verdict, float(result.run.speed[0]), criticals)
+        text = "\n".join(verdict_lines(doc, self.unit))
+        if self.log is not None:
+            _rrlog().log_drive(self.log, self.run_names[-1], result, verdict, text)
+        stem = self._stem()
+        if stem is not None:
+            from ..drive.figure import drive_figure
+            from ..plots import save_figure
+            stem.parent.mkdir(exist_ok=True)
+            title = f"{drive.name} ({drive.kind})"
+            self.figures.append(save_figure(drive_figure([(title, result, node, verdict)], self.unit),
+                                            f"{stem}-drive.png"))
+
     def _stem(self) -> Path | None:
         """Where --plot's figures go (the log's path without its suffix), or None without --plot."""
         return self.path.with_suffix("") if self.args.plot and self.path is not None else None

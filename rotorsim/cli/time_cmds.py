@@ -81,7 +81,15 @@ def register(sub) -> None:
     add_excitation_args(p)
     p.add_argument("--dt", type=positive_float, help="time step (s; default: omega h = 0.03 at the top speed)")
     _add_coarse_arg(p)
-    p.add_argument("--engine", choices=ENGINES, default=ENGINES[0], help=f"simulator (default: {ENGINES[0]})")
+    p.add_argument("--engine", choices=ENGINES, help=f"simulator (default: {ENGINES[0]}; with --drive python)")
+    p.add_argument("--drive", metavar="DRIVE.toml",
+                   help="torque-driven: the drive's torque-speed curve drives the spin for --duration T from "
+                        "--from W0 (default 0); docs/torque-drive.md")
+    p.add_argument("--capture-band", type=finite_float, metavar="PCT",
+                   help="--drive: the band around a critical speed, in %% of it (default 5)")
+    p.add_argument("--capture-time", type=positive_float, metavar="S",
+                   help="--drive: how long a steady speed in the band makes a capture (default: the last quarter "
+                        "of the run)")
     p.add_argument("--out", metavar="FILE", help="write the response (.csv or .npz)")
     add_gravity_arg(p, "in the run: the orbit whirls about the static deflection (rotorsim static)")
     add_diagnostics_args(p)
@@ -189,6 +197,15 @@ def ramp_error(args, err: ProfileError) -> str:
 
 
 def run_runup(args) -> int:
+    if args.drive is not None:
+        from .drive_cmds import check_driven_args, run_driven
+        check_driven_args(args)
+        model = load_model(args)
+        excitation, node = excitation_from_args(args, model)
+        return run_driven(args, model, excitation, node)
+    if args.capture_band is not None or args.capture_time is not None:
+        raise UsageError("--capture-band and --capture-time belong to --drive")
+    args.engine = args.engine or ENGINES[0]
     model = load_model(args)
     profile = _profile(args)
     top = float(profile.omega.max())

@@ -13,11 +13,12 @@ Modules: :mod:`.writer` (the file, ids, timelines, events, finalizing),
 (the rotor in 3D), :mod:`.charts` and :mod:`.diagrams` (static charts:
 amplitude vs spin speed, Campbell), :mod:`.views` (run-up diagnostics: Bode,
 polar, cascade), :mod:`.damping` (the decay traces of ``verify --damping``), :mod:`.steady` (the orbits of
-``verify --response``),
+``verify --response``), :mod:`.drive` (a torque-driven run's torques and power),
 :mod:`.summary` (critical speeds, checks, tables), :mod:`.blueprint` (the dashboard), :mod:`.reader`.
 """
 from .damping import log_damping
 from .diagrams import log_amplitude_chart, log_campbell
+from .drive import log_drive
 from .geometry import log_rotor
 from .names import APPLICATION_ID, SPEED_TIMELINE, TIME
 from .reader import Recording, RecordingError, Series, open_recording, read_series
@@ -30,6 +31,6 @@ from .writer import RunLog, default_path, slug, utc_stamp
 
 __all__ = ["APPLICATION_ID", "Recording", "RecordingError", "RunLog", "SPEED_TIMELINE", "Series", "TIME",
            "default_path", "log_amplitude_chart", "log_campbell", "log_critical_speeds", "log_damping",
-           "log_diagnostics", "log_growth", "log_response", "log_rotor", "log_runup", "log_steady",
+           "log_diagnostics", "log_drive", "log_growth", "log_response", "log_rotor", "log_runup", "log_steady",
            "log_verification",
            "open_recording", "read_series", "runup_table", "slug", "utc_stamp"]

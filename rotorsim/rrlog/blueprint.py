@@ -7,7 +7,8 @@ diagnosed): the Bode plot's amplitude and phase, the polar plot and the
 full-spectrum cascade, one tab per diagnosed run or check.  For ``verify --damping``: the decay
 of each damping check (|q| of the modal coordinate and its fitted envelope against time), one tab per
 check; for ``verify --response``: the predicted ellipse over the measured orbit, one tab per check.
-Then: spin speed and |z| against time, and the deflected shaft in 3D.  Bottom row: the critical-speed
+Then: spin speed and |z| against time (a torque-driven run adds its torques and power), and the deflected
+shaft in 3D.  Bottom row: the critical-speed
 table, the run's report, and the event log.  A run with several runs or
 checks gets one tab per run or check.
 """
@@ -74,6 +75,16 @@ def _steady_views(layout) -> list:
     return [rrb.Spatial2DView(origin=f"/{path}", name=title) for path, title in layout.steady]
 
 
+def _drive_views(layout) -> list:
+    """Per torque-driven run: the motor's and the unbalances' torques, and the motor's power, against time."""
+    views = []
+    for path, title in layout.drives:
+        views.append(rrb.TimeSeriesView(origin=f"/{path}", contents=["$origin/torque", "$origin/unbalance_torque"],
+                                        name=f"torque (N m), {title}"))
+        views.append(rrb.TimeSeriesView(origin=f"/{path}", contents=["$origin/power"], name=f"power (W), {title}"))
+    return views
+
+
 def _row(*parts):
     present = [p for p in parts if p is not None]
     return rrb.Horizontal(*present) if present else None
@@ -91,7 +102,8 @@ def default_blueprint(layout) -> rrb.Blueprint:
     diagnostics = _row(*_diagnostic_views(layout))
     damping = _row(_tabs(_damping_views(layout), "damping checks"))
     steady = _row(_tabs(_steady_views(layout), "steady-response checks"))
-    middle = _row(_tabs(_series_views(layout), "time series"), _tabs(_shape_views(layout), "deflected shaft"))
+    middle = _row(_tabs(_series_views(layout) + _drive_views(layout), "time series"),
+                  _tabs(_shape_views(layout), "deflected shaft"))
     bottom = _row(_tabs(documents, "tables"), rrb.TextLogView(origin=f"/{EVENTS}", name="events"))
     parts = ((top, 4), (diagnostics, 4), (damping, 4), (steady, 4), (middle, 3), (bottom, 2))
     rows = [(r, share) for r, share in parts if r is not None]

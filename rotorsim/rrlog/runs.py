@@ -53,7 +53,8 @@ def shaft_positions(rotor: Rotor, nodes: int) -> np.ndarray:
     return np.interp(np.linspace(0, len(base) - 1, nodes), np.arange(len(base)), base)
 
 
-def _series(rec: rr.RecordingStream, path: str, index, values, name: str) -> None:
+def series(rec: rr.RecordingStream, path: str, index, values, name: str) -> None:
+    """A named line series at ``path``: ``values`` at the sample ``index`` columns (:func:`time_columns`)."""
     rec.log(path, rr.SeriesLines(names=name), static=True)
     rec.send_columns(path, indexes=index, columns=rr.Scalars.columns(scalars=np.asarray(values, dtype=float)))
 
@@ -102,16 +103,16 @@ def log_runup(log: RunLog, name: str, label: str, result: RunupResult, rotor: Ro
     """Log ``result`` as ``runs/<name>`` (see the module docstring) with a peak event per node."""
     rec, path = log.rec, f"{RUNS}/{name}"
     index = time_columns(result.t, result.speed)
-    _series(rec, f"{path}/speed", index, result.speed, f"spin speed, {label}")
-    _series(rec, f"{path}/angle", index, result.angle, f"spin angle, {label}")
+    series(rec, f"{path}/speed", index, result.speed, f"spin speed, {label}")
+    series(rec, f"{path}/angle", index, result.angle, f"spin angle, {label}")
     stride = orbit_stride(result, ratio)
     nodes, peaks = [], []
     for node, position in zip(result.nodes.tolist(), result.positions.tolist(), strict=False):
         base = f"{path}/node{node}"
         z = result.z[:, result.column(node)]
-        _series(rec, f"{base}/amplitude", index, np.abs(z), f"|z| node {node}, {label}")
-        _series(rec, f"{base}/x", index, z.real, f"x node {node}, {label}")
-        _series(rec, f"{base}/y", index, z.imag, f"y node {node}, {label}")
+        series(rec, f"{base}/amplitude", index, np.abs(z), f"|z| node {node}, {label}")
+        series(rec, f"{base}/x", index, z.real, f"x node {node}, {label}")
+        series(rec, f"{base}/y", index, z.imag, f"y node {node}, {label}")
         _orbit(rec, base, result, z, stride)
         t_pk, w_pk, a_pk = result.peak(node)
         peaks.append(w_pk)

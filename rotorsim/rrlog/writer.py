@@ -69,6 +69,7 @@ class Layout:
     documents: list = field(default_factory=list)   # (path, title)
     damping: list = field(default_factory=list)     # (path, title): decay trace and envelope of a damping check
     steady: list = field(default_factory=list)      # (path, title): predicted ellipse over measured orbit
+    drives: list = field(default_factory=list)      # (path, title): a torque-driven run's torques and power
     has_rotor: bool = False
 
 

@@ -1,0 +1,176 @@
+"""``rotorsim runup ROTOR.toml --drive DRIVE.toml --duration T [--from W0]``: a torque-driven run-up.
+
+The drive's torque-speed curve drives the spin (rotorsim.drive); the run's speed comes out of the torque
+balance.  The summary says whether the rotor passed its forward critical speeds (and how long each took,
+at what power) or was captured at one (the Sommerfeld effect; rotorsim.drive.passage).
+"""
+from __future__ import annotations
+
+import sys
+import time
+import warnings
+
+from ..campbell import critical_speeds
+from ..drive.curves import DriveError
+from ..drive.engine import DrivenEngine, DrivenRequest
+from ..drive.files import load_drive
+from ..drive.passage import BAND, passages
+from ..errors import RotorWarning
+from ..simulation import SPARSE_SAMPLES, RunInterrupted
+from ..timestep import StepError, check_step, default_dt, speed_limit
+from .common import UsageError, model_doc, print_json, writable_target
+from .progress import ProgressBar
+from .runlogs import Session
+from .units_args import speed_text, unit_of, with_units
+
+#: Speed fields of the torque-driven JSON (converted with --units).
+DRIVE_SPEED_KEYS = ("start_speed", "final_speed", "top_speed", "captured_near", "critical", "peak_speed",
+                    "critical_speeds", "beyond_table")
+#: Forward critical speeds the verdict looks at.
+MODES = 4
+
+
+def check_driven_args(args) -> None:
+    """What a torque-driven run-up refuses on its command line (before anything is read or run)."""
+    for flag, given in (("--to", args.stop is not None), ("--rate", args.rate is not None),
+                        ("--table", args.table is not None)):
+        if given:
+            raise UsageError(f"{flag}: with --drive the speed comes from the torque balance; give --duration T "
+                             "(and --from W0)")
+    if args.duration is None:
+        raise UsageError("--drive needs --duration T (s): how long the drive runs")
+    if args.duration <= 0:
+        raise UsageError(f"--duration must be > 0, got {args.duration!r}")
+    if args.excitation != "unbalance":
+        raise UsageError(f"--excitation {args.excitation}: a torque-driven run takes an unbalance (its reaction "
+                         "torque is what the drive works against)")
+    if args.engine not in (None, "python"):
+        raise UsageError(f"--engine {args.engine}: torque-driven runs are in the python engine only so far (the "
+                         "rotor FMU's torque input is not built yet)")
+    if args.capture_band is not None and not 0 < args.capture_band < 100:
+        raise UsageError(f"--capture-band must be between 0 and 100 (%), got {args.capture_band!r}")
+    if args.start is not None and args.start < 0:
+        raise UsageError(f"--from: the start speed must be >= 0, got {speed_text(args.start, unit_of(args))}")
+
+
+def run_driven(args, model, excitation, node: int) -> int:
+    """Run the drive of --drive on ``model`` and report it (module docstring)."""
+    unit = unit_of(args)
+    drive = load_drive(args.drive)
+    start_speed = args.start or 0.0
+    try:
+        drive.check_start(start_speed)
+    except DriveError as err:
+        raise UsageError(f"{args.drive}: drive: {err} (from {speed_text(start_speed, unit)})") from None
+    top = max(drive.curve.top_speed(), start_speed)
+    limit = speed_limit(model)
+    if top > limit:
+        raise UsageError(f"{args.drive}: the drive can reach {speed_text(top, unit)}, beyond the model's valid range "
+                         f"(up to {speed_text(limit, unit)}, a third of its highest natural frequency); refine the "
+                         "mesh")
+    dt = args.dt if args.dt is not None else default_dt(model, top, 1.0)
+    if args.dt is not None:
+        try:
+            check_step(model, dt, top, 1.0, args.allow_coarse_step)
+        except StepError as err:
+            raise UsageError(f"--dt: {err.detail}; --allow-coarse-step runs it anyway") from None
+    out = writable_target("--out", args.out, (".csv", ".npz")) if args.out else None
+    args.engine = "python"
+    start = time.perf_counter()
+    with Session(args, "runup", model.rotor, {"engine": "python", "excitation": "unbalance",
+                                               "drive": str(args.drive)}) as logs:
+        every = 1 if logs.records or out is not None else SPARSE_SAMPLES
+        driven = DrivenRequest.of(model, drive, [excitation], args.duration, dt, start_speed,
+                                  snapshots=logs.snapshots, sample_every=every, gravity=getattr(args, "gravity", 0.0))
+        logs.open()
+        label = f"{drive.name} ({drive.kind}) from {speed_text(start_speed, unit)}"
+        try:
+            with ProgressBar("run-up") as bar:
+                result = DrivenEngine().run(driven, bar.update)
+        except RunInterrupted as stop:
+            kept = _save(logs, out, label, stop.result, None)
+            if kept:
+                print(f"rotorsim: interrupted at t = {stop.result.t[-1]:.6g} s of {args.duration:.6g} s: "
+                      f"{len(stop.result.t)} samples kept in {kept}, marked partial", file=sys.stderr)
+            raise
+        run = result.run
+        _save(logs, out, label, run, result)
+        criticals = critical_speeds(model, min(MODES, max(1, model.n_dof - 2))).forward
+        verdict = passages(run.t, run.speed, result.motor_torque, result.unbalance_torque, result.supply, criticals,
+                           args.capture_band / 100 if args.capture_band is not None else BAND, args.capture_time)
+        if logs.records:
+            logs.record_drive(drive, result, verdict, node, criticals)
+    wall = time.perf_counter() - start
+    if result.beyond_table is not None:
+        warnings.warn(RotorWarning(f"{args.drive}: the speed reached {speed_text(result.beyond_table, unit)}, beyond "
+                                   "the torque table's last speed: the torque was held at its last value there",
+                                   "drive-table"), stacklevel=2)
+    t_pk, w_pk, a_pk = run.peak(node, refine=every > 1)
+    doc = {**model_doc(model), "engine": "python", "excitation": "unbalance", "me": excitation.me,
+           "node_at": float(model.node_positions[node]), "duration": args.duration, "dt": dt,
+           "steps": int(round(run.t[-1] / dt)), "sample_every": every, "peak_amplitude": a_pk, "peak_speed": w_pk,
+           "peak_time": t_pk, "wall_time": wall, "out": str(out) if out else None, "log": logs.written,
+           "figures": [str(f) for f in logs.figures],
+           "drive": drive_doc(drive, result, verdict, start_speed, criticals)}
+    if args.json:
+        print_json(with_units(doc, unit, DRIVE_SPEED_KEYS + ("peak_speed",)))
+        return 0
+    print(f"{model.rotor.name} ({model.scheme}, python): {drive.name}, a {drive.kind} drive, J = "
+          f"{result.inertia:.4g} kg m^2, unbalance {excitation.me:g} kg m at {doc['node_at']:g} m; "
+          f"{doc['steps']} steps of {dt:.3g} s in {wall:.2f} s")
+    for line in verdict_lines(doc["drive"], unit):
+        print(f"  {line}")
+    print(f"  peak |z| = {a_pk:.4g} m at spin speed {speed_text(w_pk, unit, 2)} (t = {t_pk:.3f} s)")
+    if out is not None:
+        print(f"  response written to {out}")
+    if logs.written:
+        print(f"  log written to {logs.written}")
+    for figure in logs.figures:
+        print(f"  figure written to {figure}")
+    return 0
+
+
+def drive_doc(drive, result, verdict, start_speed: float, criticals) -> dict:
+    """The run's ``"drive"`` JSON block."""
+    return {"name": drive.name, "type": drive.kind, "inertia": result.inertia, "load_torque": drive.load_torque,
+            "drag": drive.drag, "ramp": drive.ramp, "start_speed": start_speed,
+            "captured": verdict.captured, "captured_near": verdict.captured_near,
+            "time_to_pass": verdict.time_to_pass, "final_speed": verdict.final_speed,
+            "top_speed": float(result.run.speed.max()), "final_torque": float(result.motor_torque[-1]),
+            "energy_balance_error": result.energy_balance_error, "band": verdict.band,
+            "capture_time": verdict.capture_time, "vibration_share": verdict.held_share,
+            "critical_speeds": [float(w) for w in criticals],
+            "crossings": [c.to_dict() for c in verdict.crossings], "beyond_table": result.beyond_table}
+
+
+def verdict_lines(doc: dict, unit: str) -> list[str]:
+    """The verdict in words: each crossing, the capture, the final speed and the energy balance."""
+    lines = []
+    for c in doc["crossings"]:
+        at = speed_text(c["critical"], unit)
+        if c["left"] is not None:
+            lines.append(f"passed the critical speed {at} in {c['time_to_pass']:.3g} s (t = {c['entered']:.3f} .. "
+                         f"{c['left']:.3f} s), motor power {c['mean_power']:.4g} W mean, {c['peak_power']:.4g} W peak")
+        elif not doc["captured"]:
+            lines.append(f"within {doc['band']:.0%} of the critical speed {at} at the end (entered at t = "
+                         f"{c['entered']:.3f} s), not passed: run longer")
+    if doc["captured"]:
+        lines.append(f"CAPTURED below the critical speed {speed_text(doc['captured_near'], unit)}: the speed held "
+                     f"steady at full supply for the last {doc['capture_time']:.3g} s while the vibration took "
+                     f"{doc['vibration_share']:.0%} of the motor's torque; a stronger drive is needed to pass it")
+    elif not doc["crossings"]:
+        lines.append("met no forward critical speed")
+    lines.append(f"final speed {speed_text(doc['final_speed'], unit, 2)}, motor torque {doc['final_torque']:.4g} N m; "
+                 f"energy balance {doc['energy_balance_error']:.1e} of the drive's work")
+    return lines
+
+
+def _save(logs: Session, out, label: str, run, result) -> str:
+    """Write the run to --out (with the drive's columns when it finished) and log it."""
+    if out is not None:
+        from ..responsefile import write_response
+        extra = None if result is None else {"motor_torque": result.motor_torque, "supply": result.supply,
+                                             "accel": result.accel, "unbalance_torque": result.unbalance_torque}
+        write_response(run, out, extra)
+    logs.record_run(label, run, 1.0)
+    return " and ".join(str(f) for f in (out, logs.written) if f is not None)

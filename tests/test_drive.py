@@ -6,7 +6,8 @@ References not produced by rotorsim:
   written here and integrated by scipy's DOP853 at tight tolerances;
 - the prescribed-speed engine as the limit of an infinitely strong drive;
 - the quasi-static (Kononenko) capture threshold of a Jeffcott rotor on a linear DC motor: the stall torque
-  at which the motor's line first touches the resonance curve T_res = c W |Z(W)|^2, computed here.
+  at which the motor's line first touches the resonance curve T_res = c W |Z(W)|^2, computed here (against
+  the runs, and against rotorsim's own prediction from the steady forced response).
 """
 import json
 import math
@@ -22,6 +23,7 @@ from rotorsim.drive.curves import DCMotor, Drive, DriveError, InductionMotor, Ta
 from rotorsim.drive.engine import DrivenEngine, DrivenRequest
 from rotorsim.drive.files import DriveFileError, load_drive
 from rotorsim.drive.passage import passages
+from rotorsim.drive.stationary import resonance_torque, stationary
 from rotorsim.excitation import BackwardForce, Unbalance
 from rotorsim.model import Damping, Disc, Material, Rotor, Section, Support
 from rotorsim.polar_inertia import polar_inertia
@@ -174,6 +176,19 @@ def test_capture_threshold_of_a_slow_drive(factor, captured):
         assert verdict.time_to_pass is not None and verdict.final_speed > 1.2 * WN
 
 
+def test_resonance_torque_and_margin_against_the_jeffcott_closed_form():
+    """rotorsim's quasi-static prediction (the steady forced response's torque) against c W |Z|^2 and T_s*."""
+    model, me, no_load = assemble(jeffcott()), 1e-2, 300.0
+    w = np.array([60.0, 98.0, 100.0, 103.0, 150.0])
+    closed = C * w * (me * w**2) ** 2 / ((K - MASS * w**2) ** 2 + (C * w) ** 2)
+    assert resonance_torque(model, [Unbalance(0.5, me, 1.1)], w) == pytest.approx(closed, rel=1e-6)
+    threshold = quasi_static_threshold(me, no_load)
+    for factor in (0.95, 1.05):
+        (p,) = stationary(model, Drive(DCMotor(factor * threshold, no_load)), [Unbalance(0.5, me)], [WN])
+        assert p.margin == pytest.approx(factor, rel=1e-6) and p.passes is (factor > 1)
+        assert (p.held_at is None) is (factor > 1)
+
+
 # -- requests, files, the command line ------------------------------------------------------------------------
 
 def test_request_refusals():
@@ -216,6 +231,8 @@ def test_runup_with_weak_and_strong_drives(tmp_path, capsys):
     assert weak["captured"] and weak["time_to_pass"] is None and weak["energy_balance_error"] < 1e-3
     assert weak["captured_near"] == pytest.approx(weak["critical_speeds"][0])
     assert 0.97 < weak["final_speed"] / weak["captured_near"] < 1.0
+    (predicted,) = weak["quasi_static"]           # the slow drive's stationary speed, before the run
+    assert not predicted["passes"] and predicted["held_at"] == pytest.approx(weak["final_speed"], rel=2e-3)
     header = [line for line in out.read_text().splitlines() if line.startswith("# t,")][0]
     assert header.endswith("motor_torque,supply,accel,unbalance_torque")
     log = tmp_path / "strong.rrd"
@@ -224,6 +241,7 @@ def test_runup_with_weak_and_strong_drives(tmp_path, capsys):
     assert not strong["captured"] and strong["time_to_pass"] > 0
     assert strong["final_speed"] > 1.3 * strong["critical_speeds"][0]
     assert strong["final_speed_rpm"] == pytest.approx(strong["final_speed"] * 30 / math.pi)
+    assert strong["quasi_static"][0]["passes"] and strong["quasi_static"][0]["margin"] > 1.2
     from rotorsim.rrlog import read_series
     torque = read_series(log, "runs/run1/drive/torque")
     assert torque.values[0] == pytest.approx(4.5) and len(torque.values) > 1000

@@ -15,6 +15,7 @@ from ..drive.curves import DriveError
 from ..drive.engine import DrivenEngine, DrivenRequest
 from ..drive.files import load_drive
 from ..drive.passage import BAND, passages
+from ..drive.stationary import stationary
 from ..errors import RotorWarning
 from ..simulation import SPARSE_SAMPLES, RunInterrupted
 from ..timestep import StepError, check_step, default_dt, speed_limit
@@ -25,7 +26,7 @@ from .units_args import speed_text, unit_of, with_units
 
 #: Speed fields of the torque-driven JSON (converted with --units).
 DRIVE_SPEED_KEYS = ("start_speed", "final_speed", "top_speed", "captured_near", "critical", "peak_speed",
-                    "critical_speeds", "beyond_table")
+                    "critical_speeds", "beyond_table", "at", "held_at")
 #: Forward critical speeds the verdict looks at.
 MODES = 4
 
@@ -76,6 +77,8 @@ def run_driven(args, model, excitation, node: int) -> int:
             raise UsageError(f"--dt: {err.detail}; --allow-coarse-step runs it anyway") from None
     out = writable_target("--out", args.out, (".csv", ".npz")) if args.out else None
     args.engine = "python"
+    criticals = critical_speeds(model, min(MODES, max(1, model.n_dof - 2))).forward
+    predicted = stationary(model, drive, [excitation], criticals, start_speed)
     start = time.perf_counter()
     with Session(args, "runup", model.rotor, {"engine": "python", "excitation": "unbalance",
                                                "drive": str(args.drive)}) as logs:
@@ -95,11 +98,11 @@ def run_driven(args, model, excitation, node: int) -> int:
             raise
         run = result.run
         _save(logs, out, label, run, result)
-        criticals = critical_speeds(model, min(MODES, max(1, model.n_dof - 2))).forward
         verdict = passages(run.t, run.speed, result.motor_torque, result.unbalance_torque, result.supply, criticals,
                            args.capture_band / 100 if args.capture_band is not None else BAND, args.capture_time)
         if logs.records:
-            logs.record_drive(drive, result, verdict, node, criticals)
+            logs.record_drive(drive, result, verdict, node, drive_doc(drive, result, verdict, start_speed, criticals,
+                                                                      predicted))
     wall = time.perf_counter() - start
     if result.beyond_table is not None:
         warnings.warn(RotorWarning(f"{args.drive}: the speed reached {speed_text(result.beyond_table, unit)}, beyond "
@@ -111,7 +114,7 @@ def run_driven(args, model, excitation, node: int) -> int:
            "steps": int(round(run.t[-1] / dt)), "sample_every": every, "peak_amplitude": a_pk, "peak_speed": w_pk,
            "peak_time": t_pk, "wall_time": wall, "out": str(out) if out else None, "log": logs.written,
            "figures": [str(f) for f in logs.figures],
-           "drive": drive_doc(drive, result, verdict, start_speed, criticals)}
+           "drive": drive_doc(drive, result, verdict, start_speed, criticals, predicted)}
     if args.json:
         print_json(with_units(doc, unit, DRIVE_SPEED_KEYS + ("peak_speed",)))
         return 0
@@ -130,8 +133,8 @@ def run_driven(args, model, excitation, node: int) -> int:
     return 0
 
 
-def drive_doc(drive, result, verdict, start_speed: float, criticals) -> dict:
-    """The run's ``"drive"`` JSON block."""
+def drive_doc(drive, result, verdict, start_speed: float, criticals, predicted) -> dict:
+    """The run's ``"drive"`` JSON block (``predicted``: the quasi-static prediction, rotorsim.drive.stationary)."""
     return {"name": drive.name, "type": drive.kind, "inertia": result.inertia, "load_torque": drive.load_torque,
             "drag": drive.drag, "ramp": drive.ramp, "start_speed": start_speed,
             "captured": verdict.captured, "captured_near": verdict.captured_near,
@@ -140,7 +143,8 @@ def drive_doc(drive, result, verdict, start_speed: float, criticals) -> dict:
             "energy_balance_error": result.energy_balance_error, "band": verdict.band,
             "capture_time": verdict.capture_time, "vibration_share": verdict.held_share,
             "critical_speeds": [float(w) for w in criticals],
-            "crossings": [c.to_dict() for c in verdict.crossings], "beyond_table": result.beyond_table}
+            "crossings": [c.to_dict() for c in verdict.crossings], "beyond_table": result.beyond_table,
+            "quasi_static": [p.to_dict() for p in predicted]}
 
 
 def verdict_lines(doc: dict, unit: str) -> list[str]:
@@ -160,6 +164,15 @@ def verdict_lines(doc: dict, unit: str) -> list[str]:
                      f"{doc['vibration_share']:.0%} of the motor's torque; a stronger drive is needed to pass it")
     elif not doc["crossings"]:
         lines.append("met no forward critical speed")
+    for p in doc["quasi_static"]:
+        at, worst = speed_text(p["critical"], unit), speed_text(p["at"], unit, 2)
+        if p["passes"]:
+            lines.append(f"quasi-static prediction at {at}: the drive's net torque is at least {p['margin']:.3g}x the "
+                         f"vibration's (at {worst}): a slow drive passes")
+        else:
+            lines.append(f"quasi-static prediction at {at}: the drive's net torque falls to {p['margin']:.3g}x the "
+                         f"vibration's (at {worst}): a slow drive is held at {speed_text(p['held_at'], unit, 2)}; it "
+                         f"needs {1 / p['margin']:.3g}x the torque to pass")
     lines.append(f"final speed {speed_text(doc['final_speed'], unit, 2)}, motor torque {doc['final_torque']:.4g} N m; "
                  f"energy balance {doc['energy_balance_error']:.1e} of the drive's work")
     return lines

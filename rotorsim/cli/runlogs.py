@@ -214,11 +214,11 @@ class Session:
             rrlog.log_steady(self.log, report)
             self.log.document("report", "steady-response report", f"```\n{text}\n```")
 
-    def record_drive(self, drive, result, verdict, node: int, criticals) -> None:
-        """A torque-driven run (the latest :meth:`record_run`): its torques, power and verdict, and with --plot
-        the figure ``<stem>-drive.png`` (speed, torque and |z| at ``node`` against time)."""
-        from .drive_cmds import drive_doc, verdict_lines
-        doc = drive_doc(drive, result, verdict, float(result.run.speed[0]), criticals)
+    def record_drive(self, drive, result, verdict, node: int, doc: dict) -> None:
+        """A torque-driven run (the latest :meth:`record_run`): its torques, power and verdict (``doc``, the JSON's
+        drive block), and with --plot the figure ``<stem>-drive.png`` (speed, torque and |z| at ``node`` against
+        time)."""
+        from .drive_cmds import verdict_lines
         text = "\n".join(verdict_lines(doc, self.unit))
         if self.log is not None:
             _rrlog().log_drive(self.log, self.run_names[-1], result, verdict, text)

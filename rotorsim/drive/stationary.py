@@ -1,0 +1,101 @@
+"""Will the drive get through?  The quasi-static prediction of a torque-driven run, before it runs.
+
+For a slow drive (its mechanical time J W / T much longer than the lateral damping time) the lateral
+motion is its steady synchronous response at each speed, and the vibration takes from the drive the
+*resonance torque* (docs/torque-drive.md, section 5)
+
+    T_res(W) = - sum_i me_i W^2 Im( Z_{d_i}(W) e^{-j beta_i} ),
+
+Z the steady forward response at the unbalances' DOF (:class:`rotorsim.response.SteadySolver`, the
+forced response's one "system at speed W"); for a Jeffcott rotor T_res = c W |Z|^2.  These are
+Kononenko's stationary motions: the rotor can hold any speed where the drive's net torque at full supply,
+T(W) - load - drag W, equals T_res(W).  Near each forward critical speed W_c the *margin* is the least
+ratio of the net torque to T_res over W_c (1 -+ :data:`WINDOW`): above 1 a slow drive passes W_c, below
+1 it is held where the ratio first falls to 1 (captured).  For a DC motor the margin is the ratio of its
+stall torque to the least one that passes, T_s*.
+
+A faster drive passes more easily than this predicts (the amplitude lags the speed): the prediction is
+the conservative one.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.optimize import minimize_scalar
+
+from ..assembly import Model
+from ..excitation import Unbalance
+from ..response import SteadySolver
+from .curves import Drive
+
+#: Each critical speed's window, as a fraction of it: where its resonance torque matters.
+WINDOW = 0.2
+#: Grid points over a window before the least ratio is refined.
+POINTS = 2001
+
+
+@dataclass(frozen=True)
+class Stationary:
+    """The quasi-static prediction at one forward critical speed: the least ratio of the drive's net torque to
+    the resonance torque over the window (``margin``), the speed where it is least (``at``), and, when the
+    margin is below 1, the speed where a slow drive is held (``held_at``: the first where the ratio is 1)."""
+
+    critical: float
+    margin: float
+    at: float
+    held_at: float | None
+
+    @property
+    def passes(self) -> bool:
+        return self.margin > 1.0
+
+    def to_dict(self) -> dict:
+        return {"critical": self.critical, "margin": self.margin, "at": self.at, "held_at": self.held_at,
+                "passes": self.passes}
+
+
+def resonance_torque(model: Model, unbalances: list[Unbalance], speeds) -> np.ndarray:
+    """T_res (N m) at ``speeds`` (rad/s): the torque the steady vibration takes from the drive (module docstring)."""
+    solver = SteadySolver(model, unbalances)
+    speeds = np.asarray(speeds, dtype=float)
+    dofs = [model.z_dof(model.rotor.node_at(u.at)) for u in unbalances]
+    forward, _ = solver.parts(speeds, dofs)
+    torque = np.zeros_like(speeds)
+    for k, u in enumerate(unbalances):
+        torque -= u.me * speeds**2 * (forward[:, k] * np.exp(-1j * u.phase)).imag
+    return torque
+
+
+def stationary(model: Model, drive: Drive, unbalances: list[Unbalance], criticals, start: float = 0.0) \
+        -> list[Stationary]:
+    """The prediction at each forward critical speed above ``start`` that the drive could reach (module docstring)."""
+    out = []
+    top = drive.curve.top_speed()
+    for wc in sorted(float(w) for w in criticals):
+        if wc * (1 - WINDOW) >= top or wc * (1 + WINDOW) <= start:
+            continue
+        lo, hi = max(start, wc * (1 - WINDOW)), min(top, wc * (1 + WINDOW))
+        grid = np.linspace(lo, hi, POINTS)
+        ratio = _ratio(model, drive, unbalances, grid)
+        i = int(np.argmin(ratio))
+        if 0 < i < len(grid) - 1:
+            best = minimize_scalar(lambda w: float(_ratio(model, drive, unbalances, np.array([w]))[0]),
+                                   bounds=(grid[i - 1], grid[i + 1]), method="bounded",
+                                   options={"xatol": 1e-9 * wc})
+            at, margin = float(best.x), float(best.fun)
+        else:
+            at, margin = float(grid[i]), float(ratio[i])
+        held = None
+        if margin <= 1.0:
+            below = np.flatnonzero(ratio <= 1.0)
+            held = float(grid[below[0]])
+        out.append(Stationary(wc, margin, at, held))
+        if margin <= 1.0:
+            break                       # held below this one: the next ones are never reached
+    return out
+
+
+def _ratio(model: Model, drive: Drive, unbalances, speeds: np.ndarray) -> np.ndarray:
+    net = np.array([drive.curve.torque(w, 1.0) - drive.load_torque - drive.drag * w for w in speeds])
+    return net / resonance_torque(model, unbalances, speeds)

@@ -1,9 +1,10 @@
 """A torque-driven run-up (rotorsim.drive) against a prescribed-speed one, timed in the same run.
 
 Per rotor (the worked example's sommerfeld-rotor.toml, 8 elements; stiff-amb.toml, 18 elements on two
-AMBs): the strong DC motor of sommerfeld-strong.drive.toml for 2 s from rest, and the numpy engine's
-prescribed ramp over the same speeds, the same step and the same samples (every 10th step).  Issue 26
-asks for at most 1.5x; the ratio printed is the median of 5 runs each.
+AMBs): the strong DC motor of sommerfeld-strong.drive.toml for 2 s from rest, and the prescribed ramp over
+the same speeds, the same step and the same samples (every 10th step), in the numpy engine and in the
+FMU engine (the torque-driven FMU against the prescribed-speed FMU).  Issue 26 asks for at most 1.5x;
+each ratio printed is the median of 5 runs each.
 
     python benchmarks/drive_bench.py                    (set OPENBLAS_NUM_THREADS=1 to compare)
 """
@@ -18,6 +19,7 @@ from rotorsim.assembly import assemble
 from rotorsim.drive.engine import DrivenEngine, DrivenRequest
 from rotorsim.drive.files import load_drive
 from rotorsim.excitation import Unbalance
+from rotorsim.fmu.master import FMUEngine
 from rotorsim.io import load_rotor
 from rotorsim.profiles import SpeedProfile
 from rotorsim.simulation import RunRequest
@@ -28,11 +30,11 @@ CASES = Path(__file__).parents[1] / "verification" / "cases"
 DURATION, REPEAT = 2.0, 5
 
 
-def _median(engine, request) -> float:
+def _median(run, request) -> float:
     times = []
     for _ in range(REPEAT):
         t = time.perf_counter()
-        engine.run(request)
+        run(request)
         times.append(time.perf_counter() - t)
     return statistics.median(times)
 
@@ -48,12 +50,17 @@ def main() -> None:
         result = DrivenEngine().run(driven)
         top = float(result.run.speed[-1])
         ramp = RunRequest.of(model, SpeedProfile.ramp(0.0, top, duration=DURATION), unb, dt, sample_every=10)
-        wall_driven = _median(DrivenEngine(), driven)
-        wall_ramp = _median(NumpyEngine(), ramp)
         steps = round(DURATION / dt)
-        print(f"{name}: {model.n_dof} complex DOF, {steps} steps of {dt:.3g} s, 0 -> {top:.1f} rad/s; "
-              f"torque-driven {wall_driven:.3f} s, prescribed {wall_ramp:.3f} s: ratio {wall_driven / wall_ramp:.2f} "
-              f"(target <= 1.5); {1e6 * wall_driven / steps:.1f} vs {1e6 * wall_ramp / steps:.1f} us per step")
+        print(f"{name}: {model.n_dof} complex DOF, {steps} steps of {dt:.3g} s, 0 -> {top:.1f} rad/s")
+        with FMUEngine() as fmu:
+            fmu.run_driven(driven)
+            fmu.run(ramp)                                   # the FMUs built and loaded before timing
+            pairs = (("numpy", _median(DrivenEngine().run, driven), _median(NumpyEngine().run, ramp)),
+                     ("fmu", _median(fmu.run_driven, driven), _median(fmu.run, ramp)))
+        for engine, wall_driven, wall_ramp in pairs:
+            print(f"  {engine}: torque-driven {wall_driven:.3f} s, prescribed {wall_ramp:.3f} s: ratio "
+                  f"{wall_driven / wall_ramp:.2f} (target <= 1.5); {1e6 * wall_driven / steps:.1f} vs "
+                  f"{1e6 * wall_ramp / steps:.1f} us per step")
 
 
 if __name__ == "__main__":

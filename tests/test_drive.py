@@ -25,6 +25,7 @@ from rotorsim.drive.files import DriveFileError, load_drive
 from rotorsim.drive.passage import passages
 from rotorsim.drive.stationary import resonance_torque, stationary
 from rotorsim.excitation import BackwardForce, Unbalance
+from rotorsim.io import load_rotor
 from rotorsim.model import Damping, Disc, Material, Rotor, Section, Support
 from rotorsim.polar_inertia import polar_inertia
 from rotorsim.profiles import SpeedProfile
@@ -114,6 +115,27 @@ def test_infinitely_strong_drive_is_the_prescribed_run():
     prescribed = NumpyEngine().run(RunRequest.of(model, SpeedProfile.ramp(start, start + rate, rate=rate), unb, 5e-5))
     assert np.abs(driven.run.speed - prescribed.speed).max() < 1e-6 * prescribed.speed.max()
     assert np.abs(driven.run.angle - prescribed.angle).max() < 1e-6
+    assert np.abs(driven.run.z - prescribed.z).max() < 1e-6 * np.abs(prescribed.z).max()
+
+
+@pytest.mark.parametrize("case", ["two-disc-anisotropic", "two-disc-cross-coupled"])
+def test_rotor_on_bearings(case):
+    """Real interleaved steps (rotorsim.drive.bearing_stepper): the energy balance, the bearings' forces counted as
+    work, is second order; an infinitely strong drive gives the prescribed-speed bearing run."""
+    model = assemble(load_rotor(f"verification/cases/{case}.toml"))
+    at = model.rotor.discs[0].at
+    drive = Drive(DCMotor(5.0, 900.0), drag=1e-3, load_torque=0.1)
+    errors = [DrivenEngine().run(DrivenRequest.of(model, drive, [Unbalance(at, 1e-4, 0.4)], duration=0.1, dt=dt,
+                                                  gravity=9.81)).energy_balance_error for dt in (4e-5, 2e-5)]
+    assert np.log2(errors[0] / errors[1]) == pytest.approx(2.0, abs=0.05) and errors[1] < 1e-8
+    rate, start, j0 = 300.0, 100.0, 1e7
+    total = polar_inertia(model.rotor) + j0
+    strong = Drive(TableCurve((0.0, 1e4), (total * rate, total * rate)), inertia=j0)
+    unb = [Unbalance(at, 1e-4)]
+    driven = DrivenEngine().run(DrivenRequest.of(model, strong, unb, duration=0.3, dt=5e-5, start=start))
+    prescribed = NumpyEngine().run(RunRequest.of(model, SpeedProfile.ramp(start, start + 0.3 * rate, rate=rate), unb,
+                                                 5e-5))
+    assert np.abs(driven.run.speed - prescribed.speed).max() < 1e-6 * prescribed.speed.max()
     assert np.abs(driven.run.z - prescribed.z).max() < 1e-6 * np.abs(prescribed.z).max()
 
 
@@ -249,7 +271,7 @@ def test_runup_with_weak_and_strong_drives(tmp_path, capsys):
 
 @pytest.mark.parametrize("extra, message", [
     (["--to", "100"], "--to: with --drive the speed comes from the torque balance"),
-    (["--engine", "fmu"], "torque-driven runs are in the python engine only"),
+    (["--engine", "cosim"], "torque-driven runs take the python or the fmu engine"),
     (["--excitation", "backward"], "a torque-driven run takes an unbalance"),
     (["--capture-band", "150"], "--capture-band must be between 0 and 100"),
 ])

@@ -24,6 +24,7 @@ from . import (
     frf_cmds,
     inspect_cmds,
     modal_cmds,
+    motor_cmds,
     response_cmds,
     static_cmds,
     time_cmds,
@@ -33,7 +34,7 @@ from .messages import reporting
 from .units_args import convert_inputs, in_units, unit_of
 
 COMMAND_MODULES = (eigen_cmds, modal_cmds, response_cmds, frf_cmds, static_cmds, bearing_cmds, time_cmds, fmu_cmds,
-                   cosim_cmds, inspect_cmds, campaign_cmds)
+                   motor_cmds, cosim_cmds, inspect_cmds, campaign_cmds)
 
 
 class _Parser(argparse.ArgumentParser):

@@ -85,17 +85,19 @@ def add_rotor_args(parser, modes: bool | int = True) -> None:
 
 def command_range(args) -> tuple[float, float] | None:
     """The spin speeds (rad/s) a command asks about, as (lowest, highest): ``--speed``, ``--sweep FROM TO``,
-    ``--max-speed`` (from 0), ``--from``/``--to``, ``--spin``; None without any > 0.  Journal
+    ``--max-speed`` (from 0), ``--from``/``--to``, ``--spin``, a drive's top speed (``runup --drive``, from
+    --from or 0); None without any > 0.  Journal
     supports without their own ``speeds`` are tabulated over it (:mod:`rotorsim.journal.support`)."""
     values: list[float] = []
-    for name in ("speed", "max_speed", "start", "stop", "spin"):
+    for name in ("speed", "max_speed", "start", "stop", "spin", "drive_top"):
         value = getattr(args, name, None)
         if value is not None:
             values += [float(v) for v in (value if isinstance(value, list) else [value])]
     sweep = getattr(args, "sweep", None)
     if sweep is not None:
         values += [float(sweep[0]), float(sweep[1])]
-    if getattr(args, "max_speed", None) is not None:
+    if getattr(args, "max_speed", None) is not None or (getattr(args, "drive_top", None) is not None
+                                                         and getattr(args, "start", None) is None):
         values.append(0.0)
     values = [v for v in values if math.isfinite(v) and v >= 0]
     return (min(values), max(values)) if values and max(values) > 0 else None

@@ -3,6 +3,10 @@
 The drive's torque-speed curve drives the spin (rotorsim.drive); the run's speed comes out of the torque
 balance.  The summary says whether the rotor passed its forward critical speeds (and how long each took,
 at what power) or was captured at one (the Sommerfeld effect; rotorsim.drive.passage).
+
+Two engines: ``python`` (the default: rotorsim.drive.engine, with the energy balance) and ``fmu``
+(rotorsim.fmu.driven: the torque-driven rotor FMU, the same run to roundoff, no energy balance: its
+``energy_balance_error`` is null).
 """
 from __future__ import annotations
 
@@ -10,14 +14,16 @@ import sys
 import time
 import warnings
 
+import numpy as np
+
 from ..campbell import critical_speeds
 from ..drive.curves import DriveError
-from ..drive.engine import DrivenEngine, DrivenRequest
-from ..drive.files import load_drive
+from ..drive.engine import DrivenEngine, DrivenRequest, DrivenResult
 from ..drive.passage import BAND, passages
 from ..drive.stationary import stationary
-from ..errors import RotorWarning
+from ..errors import InputError, RotorWarning
 from ..simulation import SPARSE_SAMPLES, RunInterrupted
+from ..synchronous import all_critical_speeds
 from ..timestep import StepError, check_step, default_dt, speed_limit
 from .common import UsageError, model_doc, print_json, writable_target
 from .progress import ProgressBar
@@ -29,6 +35,8 @@ DRIVE_SPEED_KEYS = ("start_speed", "final_speed", "top_speed", "captured_near", 
                     "critical_speeds", "beyond_table", "at", "held_at")
 #: Forward critical speeds the verdict looks at.
 MODES = 4
+#: The engines of a torque-driven run; the first is the default (the only one with the energy balance).
+DRIVEN_ENGINES = ("python", "fmu")
 
 
 def check_driven_args(args) -> None:
@@ -45,19 +53,18 @@ def check_driven_args(args) -> None:
     if args.excitation != "unbalance":
         raise UsageError(f"--excitation {args.excitation}: a torque-driven run takes an unbalance (its reaction "
                          "torque is what the drive works against)")
-    if args.engine not in (None, "python"):
-        raise UsageError(f"--engine {args.engine}: torque-driven runs are in the python engine only so far (the "
-                         "rotor FMU's torque input is not built yet)")
+    if args.engine not in (None, *DRIVEN_ENGINES):
+        raise UsageError(f"--engine {args.engine}: torque-driven runs take the python or the fmu engine (the "
+                         "co-simulation of a rotor FMU with a motor FMU is not built yet)")
     if args.capture_band is not None and not 0 < args.capture_band < 100:
         raise UsageError(f"--capture-band must be between 0 and 100 (%), got {args.capture_band!r}")
     if args.start is not None and args.start < 0:
         raise UsageError(f"--from: the start speed must be >= 0, got {speed_text(args.start, unit_of(args))}")
 
 
-def run_driven(args, model, excitation, node: int) -> int:
-    """Run the drive of --drive on ``model`` and report it (module docstring)."""
+def run_driven(args, model, excitation, node: int, drive) -> int:
+    """Run ``drive`` (the file of --drive) on ``model`` and report it (module docstring)."""
     unit = unit_of(args)
-    drive = load_drive(args.drive)
     start_speed = args.start or 0.0
     try:
         drive.check_start(start_speed)
@@ -76,11 +83,14 @@ def run_driven(args, model, excitation, node: int) -> int:
         except StepError as err:
             raise UsageError(f"--dt: {err.detail}; --allow-coarse-step runs it anyway") from None
     out = writable_target("--out", args.out, (".csv", ".npz")) if args.out else None
-    args.engine = "python"
-    criticals = critical_speeds(model, min(MODES, max(1, model.n_dof - 2))).forward
+    engine = args.engine = args.engine or DRIVEN_ENGINES[0]
+    if engine == "fmu" and model.bearings:
+        raise UsageError("--engine fmu: the torque-driven FMU takes a rotor without bearings; this one has "
+                         "bearings: use --engine python")
+    criticals = forward_criticals(model)
     predicted = stationary(model, drive, [excitation], criticals, start_speed)
     start = time.perf_counter()
-    with Session(args, "runup", model.rotor, {"engine": "python", "excitation": "unbalance",
+    with Session(args, "runup", model.rotor, {"engine": engine, "excitation": "unbalance",
                                                "drive": str(args.drive)}) as logs:
         every = 1 if logs.records or out is not None else SPARSE_SAMPLES
         driven = DrivenRequest.of(model, drive, [excitation], args.duration, dt, start_speed,
@@ -89,7 +99,7 @@ def run_driven(args, model, excitation, node: int) -> int:
         label = f"{drive.name} ({drive.kind}) from {speed_text(start_speed, unit)}"
         try:
             with ProgressBar("run-up") as bar:
-                result = DrivenEngine().run(driven, bar.update)
+                result = _run(engine, driven, bar.update)
         except RunInterrupted as stop:
             kept = _save(logs, out, label, stop.result, None)
             if kept:
@@ -109,7 +119,7 @@ def run_driven(args, model, excitation, node: int) -> int:
                                    "the torque table's last speed: the torque was held at its last value there",
                                    "drive-table"), stacklevel=2)
     t_pk, w_pk, a_pk = run.peak(node, refine=every > 1)
-    doc = {**model_doc(model), "engine": "python", "excitation": "unbalance", "me": excitation.me,
+    doc = {**model_doc(model), "engine": engine, "excitation": "unbalance", "me": excitation.me,
            "node_at": float(model.node_positions[node]), "duration": args.duration, "dt": dt,
            "steps": int(round(run.t[-1] / dt)), "sample_every": every, "peak_amplitude": a_pk, "peak_speed": w_pk,
            "peak_time": t_pk, "wall_time": wall, "out": str(out) if out else None, "log": logs.written,
@@ -118,7 +128,7 @@ def run_driven(args, model, excitation, node: int) -> int:
     if args.json:
         print_json(with_units(doc, unit, DRIVE_SPEED_KEYS + ("peak_speed",)))
         return 0
-    print(f"{model.rotor.name} ({model.scheme}, python): {drive.name}, a {drive.kind} drive, J = "
+    print(f"{model.rotor.name} ({model.scheme}, {engine}): {drive.name}, a {drive.kind} drive, J = "
           f"{result.inertia:.4g} kg m^2, unbalance {excitation.me:g} kg m at {doc['node_at']:g} m; "
           f"{doc['steps']} steps of {dt:.3g} s in {wall:.2f} s")
     for line in verdict_lines(doc["drive"], unit):
@@ -133,6 +143,32 @@ def run_driven(args, model, excitation, node: int) -> int:
     return 0
 
 
+def forward_criticals(model) -> np.ndarray:
+    """The forward critical speeds the verdict looks at: the fixed-ratio ones, or on bearings the synchronous ones
+    whirling forward (none where cross-coupling leaves them undefined)."""
+    modes = min(MODES, max(1, model.n_dof - 2))
+    if not model.bearings:
+        return critical_speeds(model, modes).forward
+    try:
+        return all_critical_speeds(model, modes).forward
+    except InputError:
+        return np.zeros(0)
+
+
+def _run(engine: str, driven: DrivenRequest, progress) -> DrivenResult:
+    """The run on the numpy engine or through the torque-driven FMU."""
+    if engine == "python":
+        return DrivenEngine().run(driven, progress)
+    from ..fmu.master import FMUEngine
+    with FMUEngine() as fmu:
+        return fmu.run_driven(driven, progress)
+
+
+def energy_balance_error(result: DrivenResult) -> float | None:
+    """The run's energy balance error, None from an engine without energy checkpoints (the FMU's)."""
+    return result.energy_balance_error if len(result.balance_t) else None
+
+
 def drive_doc(drive, result, verdict, start_speed: float, criticals, predicted) -> dict:
     """The run's ``"drive"`` JSON block (``predicted``: the quasi-static prediction, rotorsim.drive.stationary)."""
     return {"name": drive.name, "type": drive.kind, "inertia": result.inertia, "load_torque": drive.load_torque,
@@ -140,7 +176,7 @@ def drive_doc(drive, result, verdict, start_speed: float, criticals, predicted) 
             "captured": verdict.captured, "captured_near": verdict.captured_near,
             "time_to_pass": verdict.time_to_pass, "final_speed": verdict.final_speed,
             "top_speed": float(result.run.speed.max()), "final_torque": float(result.motor_torque[-1]),
-            "energy_balance_error": result.energy_balance_error, "band": verdict.band,
+            "energy_balance_error": energy_balance_error(result), "band": verdict.band,
             "capture_time": verdict.capture_time, "vibration_share": verdict.held_share,
             "critical_speeds": [float(w) for w in criticals],
             "crossings": [c.to_dict() for c in verdict.crossings], "beyond_table": result.beyond_table,
@@ -173,8 +209,10 @@ def verdict_lines(doc: dict, unit: str) -> list[str]:
             lines.append(f"quasi-static prediction at {at}: the drive's net torque falls to {p['margin']:.3g}x the "
                          f"vibration's (at {worst}): a slow drive is held at {speed_text(p['held_at'], unit, 2)}; it "
                          f"needs {1 / p['margin']:.3g}x the torque to pass")
+    error = doc["energy_balance_error"]
+    balance = "no energy balance (fmu engine)" if error is None else f"energy balance {error:.1e} of the drive's work"
     lines.append(f"final speed {speed_text(doc['final_speed'], unit, 2)}, motor torque {doc['final_torque']:.4g} N m; "
-                 f"energy balance {doc['energy_balance_error']:.1e} of the drive's work")
+                 f"{balance}")
     return lines
 
 

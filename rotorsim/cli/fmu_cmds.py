@@ -1,8 +1,11 @@
 """``rotorsim fmu``: export the rotor as an FMI 2.0 co-simulation FMU."""
 from __future__ import annotations
 
+from ..drive.curves import DriveError
+from ..drive.files import load_drive
 from ..fmu.export import build_fmu
 from ..fmu.parameters import default_internal_step
+from ..polar_inertia import polar_inertia
 from .common import (
     UsageError,
     add_gravity_arg,
@@ -30,6 +33,11 @@ def register(sub) -> None:
                    help="an output buffer: one fmi2DoStep returns up to B samples (parameter sample_every, "
                         "outputs samples_in_buffer and buffer<j>_*; docs/simulation.md); default none")
     add_gravity_arg(p, "as the default of the FMU's parameter gravity (default 0: none)")
+    p.add_argument("--drive", metavar="DRIVE.toml",
+                   help="a torque-driven FMU: the drive's curve drives the spin, speed becomes an output and torque "
+                        "an input (docs/torque-drive.md, docs/simulation.md)")
+    p.add_argument("--from", dest="start", type=finite_float, metavar="W0",
+                   help="--drive: the default of the FMU's parameter start_speed (rad/s; default 0)")
     p.set_defaults(run=run_fmu)
 
 
@@ -53,19 +61,51 @@ def internal_step(args, model) -> float:
     return step
 
 
+def _drive(args, model, ports):
+    """--drive's drive, checked against what a torque-driven FMU takes (None without --drive)."""
+    if args.drive is None:
+        if args.start is not None:
+            raise UsageError("--from belongs to --drive (the start speed of a torque-driven FMU)")
+        return None
+    if args.excitation != "unbalance":
+        raise UsageError(f"--excitation {args.excitation}: a torque-driven FMU takes an unbalance (its reaction "
+                         "torque is the spin's load)")
+    if model.bearings:
+        raise UsageError("--drive: a torque-driven FMU needs a rotor without bearings (the complex path); this rotor "
+                         "has bearings")
+    if ports or args.buffer:
+        raise UsageError(f"--drive: a torque-driven FMU has no {'ports' if ports else 'output buffer'} yet")
+    if args.start is not None and args.start < 0:
+        raise UsageError(f"--from: the start speed must be >= 0, got {args.start!r} rad/s")
+    drive = load_drive(args.drive)
+    try:
+        drive.check_start(args.start or 0.0)
+    except DriveError as err:
+        raise UsageError(f"{args.drive}: drive: {err}") from None
+    return drive
+
+
 def run_fmu(args) -> int:
     model = load_model(args)
     out = writable_target("--out", args.out, (".fmu",))
     excitation, node = excitation_from_args(args, model)
     step = internal_step(args, model)
     ports = _port_nodes(args, model)
-    build_fmu(model, out, [excitation], internal_step=step, ports=ports, buffer=args.buffer, gravity=args.gravity)
+    drive = _drive(args, model, ports)
+    start = args.start or 0.0
+    build_fmu(model, out, [excitation], internal_step=step, ports=ports, buffer=args.buffer, gravity=args.gravity,
+              drive=drive, start_speed=start)
     doc = {**model_doc(model), "fmu": str(out), "excitation": args.excitation, "gravity": args.gravity,
            "node_at": float(model.node_positions[node]), "internal_step": step, "n_dof": model.n_dof,
            "ports_at": [float(model.node_positions[n]) for n in ports], "buffer": args.buffer}
+    if drive is not None:
+        doc["drive"] = {"name": drive.name, "type": drive.kind, "file": str(args.drive), "start_speed": start,
+                        "inertia": polar_inertia(model.rotor) + drive.inertia}
     if args.json:
         print_json(doc)
     else:
+        driven = "" if drive is None else f", torque-driven by {drive.name} ({drive.kind}) from {start:g} rad/s"
         print(f"{model.rotor.name} ({model.scheme}): FMU written to {out} "
-              f"({model.n_dof} complex DOF, {args.excitation} at {doc['node_at']:g} m, internal step {step:.3g} s)")
+              f"({model.n_dof} complex DOF, {args.excitation} at {doc['node_at']:g} m, internal step {step:.3g} s"
+              f"{driven})")
     return 0

@@ -81,7 +81,7 @@ def register(sub) -> None:
     add_excitation_args(p)
     p.add_argument("--dt", type=positive_float, help="time step (s; default: omega h = 0.03 at the top speed)")
     _add_coarse_arg(p)
-    p.add_argument("--engine", choices=ENGINES, help=f"simulator (default: {ENGINES[0]}; with --drive python)")
+    p.add_argument("--engine", choices=ENGINES, help=f"simulator (default: {ENGINES[0]}; with --drive python, or fmu)")
     p.add_argument("--drive", metavar="DRIVE.toml",
                    help="torque-driven: the drive's torque-speed curve drives the spin for --duration T from "
                         "--from W0 (default 0); docs/torque-drive.md")
@@ -198,11 +198,14 @@ def ramp_error(args, err: ProfileError) -> str:
 
 def run_runup(args) -> int:
     if args.drive is not None:
+        from ..drive.files import load_drive
         from .drive_cmds import check_driven_args, run_driven
         check_driven_args(args)
+        drive = load_drive(args.drive)
+        args.drive_top = drive.curve.top_speed()      # journal supports are tabulated up to it (command_range)
         model = load_model(args)
         excitation, node = excitation_from_args(args, model)
-        return run_driven(args, model, excitation, node)
+        return run_driven(args, model, excitation, node, drive)
     if args.capture_band is not None or args.capture_time is not None:
         raise UsageError("--capture-band and --capture-time belong to --drive")
     args.engine = args.engine or ENGINES[0]

@@ -40,21 +40,19 @@ from pathlib import Path
 
 from ..clibs import AMB_FMU
 from ..errors import RotorInputError
-from ..fmu.errors import FMUBuildError
 from ..fmu.export import (
     BLANK_GUID,
     _package_version,
     _write_atomically,
     content_guid,
+    fixed_files,
+    library,
     model_identifier,
-    platform,
-    source_files,
 )
 from ..fmu.model_description import document, header
 from ..model import Support
 
 SOURCES = AMB_FMU.sources
-HEADERS = AMB_FMU.headers
 
 #: (name, value reference, causality, unit, description), in modelDescription order; mirrors c/amb_model.c.
 VARIABLES = (
@@ -81,13 +79,8 @@ INITIAL_DEPENDENCIES = {name: deps + " 7 8 9 10" for name, deps in DEPENDENCIES.
 
 
 def amb_library() -> bytes:
-    """The controller's shared library, built at install time (``rotorsim.clibs.AMB_FMU``)."""
-    path = AMB_FMU.path
-    try:
-        return path.read_bytes()
-    except OSError:
-        raise FMUBuildError(f"the AMB FMU's C library {path} is not built: run `pip install -e .` (or "
-                            "`python setup.py build_ext --inplace`) in the repository") from None
+    """The AMB FMU's shared library, built at install time (``rotorsim.clibs.AMB_FMU``)."""
+    return library(AMB_FMU, "AMB FMU")
 
 
 def build_amb_fmu(path, kp: float, kd: float, ks: float = 0.0, binary: bytes | None = None,
@@ -106,8 +99,7 @@ def build_amb_fmu(path, kp: float, kd: float, ks: float = 0.0, binary: bytes | N
         raise RotorInputError(f"lead must be finite and >= 0 (s), got {lead!r}")
     gains = {"kp": float(kp), "kd": float(kd), "ks": float(ks), "lead": float(lead)}
     ident = model_identifier(path)
-    plat, ext = platform()
-    fixed = {f"binaries/{plat}/{ident}{ext}": binary or amb_library()} | source_files(SOURCES + HEADERS)
+    fixed = fixed_files(AMB_FMU, ident, binary, "AMB FMU")
 
     def files(guid: str) -> dict[str, bytes]:
         text = f"rotorsim-amb 2\nguid {guid}\n" + "".join(f"{k} {v!r}\n" for k, v in gains.items())

@@ -33,6 +33,7 @@ from ..polar_inertia import polar_inertia
 from ..profiles import SpeedProfile
 from ..simulation import Progress, RunInterrupted, RunRequest, RunRequestError, RunupResult, progress_stride, result_of
 from ..transient import internal_steps, weight_force
+from .bearing_stepper import DrivenBearingStepper
 from .curves import Drive, DriveError, TableCurve
 from .stepper import DrivenStepper, SpinState, Unbalances
 
@@ -50,16 +51,13 @@ class DrivenRequest:
     def of(cls, model: Model, drive: Drive, excitations, duration: float, dt: float, start: float = 0.0,
            observe=None, snapshots: int = 0, sample_every: int = 1, gravity: float = 0.0) -> DrivenRequest:
         """Check a torque-driven run: only unbalances drive it (their reaction torque is what the spin feels),
-        a rotor without speed-dependent or anisotropic bearings, a drive that can start at ``start``."""
+        and the drive must start at ``start``.  A rotor on bearings steps in real interleaved coordinates
+        (:mod:`rotorsim.drive.bearing_stepper`)."""
         excitations = list(excitations)
         other = [type(e).__name__ for e in excitations if not isinstance(e, Unbalance)]
         if other:
             raise RunRequestError(f"a torque-driven run takes unbalances only (their reaction torque is the spin's "
                                   f"load), got {other[0]}", "excitation")
-        if model.bearings:
-            raise RunRequestError("a torque-driven run needs isotropic supports (springs, magnetic bearings); this "
-                                  "rotor has bearings whose coefficients couple z with conj(z) or vary with speed",
-                                  "drive")
         if not (np.isfinite(start) and start >= 0):
             raise RunRequestError(f"the start speed must be >= 0, got {start!r} rad/s", "drive")
         profile = SpeedProfile.constant(float(start), float(duration))
@@ -113,7 +111,8 @@ class DrivenEngine:
         unbalances = [e for e in request.excitations if isinstance(e, Unbalance)]    # all of them (DrivenRequest.of)
         unb = Unbalances.of([model.z_dof(n) for n in request.force_nodes], [e.me for e in unbalances],
                             [e.phase for e in unbalances])
-        stepper = DrivenStepper(model, drive, driven.inertia, unb, weight_force(request), request.gravity, request.dt)
+        kind = DrivenBearingStepper if model.bearings else DrivenStepper
+        stepper = kind(model, drive, driven.inertia, unb, weight_force(request), request.gravity, request.dt)
         z = np.zeros(model.n_dof, dtype=complex)
         state = stepper.start(z, z.copy(), float(request.profile.omega[0]), 0.0, 0.0)
         rec = _Recorder(request, len(samples), stepper)

@@ -160,7 +160,19 @@ class DrivenStepper:
         rhs[self.unb.dofs] += np.multiply.outer(mu, (force, h * wp - 1j + 0.25j * h * h * force))
         sigma = h / 2 * wp + h * h / 8 * al
         a2 = self._solve(self.base._static(h) - (1j * sigma) * self.base.sg, rhs)
-        gz = y[:n, 0]
+        a, alpha = self._newton(a2, e, y[:n, 0], wp, al, h, t1)
+        cv = self._corrector
+        cv[0], cv[1] = hh, h / 2
+        x = np.multiply.outer(a, cv)                  # [z* + h^2/4 a, v* + h/2 a, a]
+        x[:, :2] += w[:, :2]
+        lost = float(np.vdot(s.x[:, 1], y[n:2 * n, 3]).real)
+        return SpinState(x, ps + hh * alpha, ws + (h / 2) * alpha, alpha), lost
+
+    def _newton(self, a2: np.ndarray, e: complex, gz: np.ndarray, wp: float, al: float, h: float,
+                t1: float) -> tuple[np.ndarray, float]:
+        """The one Newton step on the spin equation: from the lateral solutions a2 = [a^p, a_alpha] (columns) at the
+        predicted speed wp and acceleration al, e = e^{j phi^p}, gz = G z*: the step's a and alpha."""
+        hh = h * h / 4
         torque, slope = self.drive.net_torque(wp, t1)
         terms, first = self._spin_terms(a2, e, gz)
         s0 = self.inertia * al - torque + terms[0] + self._weight_torque(e)
@@ -168,14 +180,7 @@ class DrivenStepper:
         if self.gravity:
             s1 -= hh * self.gravity * float((self.unb.mc.sum() * e * -1j).real)
         d = -s0 / s1
-        a = a2[:, 0] + d * a2[:, 1]
-        alpha = al + d
-        cv = self._corrector
-        cv[0], cv[1] = hh, h / 2
-        x = np.multiply.outer(a, cv)                  # [z* + h^2/4 a, v* + h/2 a, a]
-        x[:, :2] += w[:, :2]
-        lost = float(np.vdot(s.x[:, 1], y[n:2 * n, 3]).real)
-        return SpinState(x, ps + hh * alpha, ws + (h / 2) * alpha, alpha), lost
+        return a2[:, 0] + d * a2[:, 1], al + d
 
     def unbalance_torque(self, s: SpinState) -> float:
         """The unbalances' reaction torque on the spin, -sum me Im(z''_d conj u) (N m)."""

@@ -4,6 +4,8 @@
 - :class:`FMUEngine` runs :class:`~rotorsim.simulation.RunRequest` s through it
   (:mod:`.master`), one FMU per model for many runs; :func:`simulate_fmu` is the
   same for one run, with the arguments of :func:`rotorsim.transient.simulate`;
+  :meth:`FMUEngine.run_driven` runs a torque-driven :class:`~rotorsim.drive.engine.DrivenRequest`
+  on an FMU exported with its drive (:mod:`.drive_fmu`, :mod:`.driven`);
 - :class:`FMUCallError` is raised for every FMI call that fails, naming the function.
 
 The master (and with it fmpy) loads on first use of :class:`FMUEngine` or

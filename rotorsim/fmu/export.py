@@ -31,9 +31,11 @@ from pathlib import Path
 
 from ..assembly import Model
 from ..atomicfile import atomic_write
-from ..clibs import ROTOR_FMU
+from ..clibs import ROTOR_FMU, CLibrary
+from ..drive.curves import Drive
+from ..polar_inertia import polar_inertia
 from ..simulation import default_nodes, observed_nodes
-from . import model_description, resource
+from . import drive_fmu, model_description, resource
 from .errors import FMUBuildError, FMUInputError
 from .parameters import FMUParameters, default_internal_step
 from .variables import buffer_row_width, buffer_variables, port_variables, variables
@@ -52,15 +54,24 @@ HEADERS = ROTOR_FMU.headers
 BLANK_GUID = str(uuid.UUID(int=0))
 
 
-def library() -> bytes:
-    """The FMU's shared library, built at install time; a one-line error says how to build it if missing."""
-    path = ROTOR_FMU.path
+def library(lib: CLibrary = ROTOR_FMU, what: str = "FMU") -> bytes:
+    """The shared library of ``lib`` (the rotor FMU's by default; ``what`` names it in the error), built at install
+    time; a one-line error says how to build it if missing."""
+    path = lib.path
     try:
         return path.read_bytes()
     except OSError:
-        raise FMUBuildError(f"the FMU's C library {path} is not built (a source checkout without an install?): "
+        raise FMUBuildError(f"the {what}'s C library {path} is not built (a source checkout without an install?): "
                             "run `pip install -e .` (or `python setup.py build_ext --inplace`) in the "
                             "repository") from None
+
+
+def fixed_files(lib: CLibrary, identifier: str, binary: bytes | None, what: str = "FMU") -> dict[str, bytes]:
+    """The files of an FMU that do not depend on its GUID: the binary (``binary``, or ``lib``'s built library)
+    under the platform's folder as ``identifier``, and the C sources of ``lib``."""
+    plat, ext = platform()
+    return ({f"binaries/{plat}/{identifier}{ext}": binary or library(lib, what)}
+            | source_files(lib.sources + lib.headers))
 
 
 def platform() -> tuple[str, str]:
@@ -101,7 +112,8 @@ def _package_version() -> str:
 
 
 def build_fmu(model: Model, path, excitations, observe=None, internal_step: float | None = None,
-              binary: bytes | None = None, ports=(), buffer: int = 0, gravity: float = 0.0) -> Path:
+              binary: bytes | None = None, ports=(), buffer: int = 0, gravity: float = 0.0,
+              drive: Drive | None = None, start_speed: float = 0.0) -> Path:
     """Write the FMU of ``model`` to ``path`` (atomically) and return the path.
 
     Parameters
@@ -115,6 +127,9 @@ def build_fmu(model: Model, path, excitations, observe=None, internal_step: floa
         fmi2DoStep returns up to ``buffer`` samples); 0 (default): none, the FMU's variables as without it.
         :class:`~rotorsim.fmu.master.FMUEngine` uses ``default_buffer(observed nodes)``.
     gravity : the default of the parameter ``gravity`` (m/s^2 along -y; 0: none).
+    drive : a torque-driven FMU (:mod:`rotorsim.fmu.drive_fmu`): the spin speed a state driven by ``drive``
+        (its parameters' defaults; ``inertia`` the rotor's J_p plus the drive's), from ``start_speed`` (rad/s).
+        Without one (default) the speed is an input.
     """
     path = Path(path)
     step = default_internal_step(model) if internal_step is None else internal_step
@@ -128,24 +143,42 @@ def build_fmu(model: Model, path, excitations, observe=None, internal_step: floa
     if buffer * buffer_row_width(len(nodes)) > resource.MAX_BUFFER_VALUES:
         raise FMUInputError(f"buffer = {buffer} samples of {buffer_row_width(len(nodes))} values exceeds the "
                             f"{resource.MAX_BUFFER_VALUES} values an FMU's buffer may hold")
+    driving = _drive_parameters(model, excitations, ports, buffer, drive, start_speed)
     ident = model_identifier(path)
     free = [i for i in range(model.rotor.n_nodes) if model.z_dof(i) is not None]
-    table = variables(nodes, model.node_positions[nodes], _labels(model, nodes, excitations), free)
+    table = variables(nodes, model.node_positions[nodes], _labels(model, nodes, excitations), free, driving is not None)
+    if driving is not None:
+        table[2:2] = drive_fmu.drive_variables(driving)
     table += port_variables(ports, model.node_positions[ports]) + buffer_variables(nodes.tolist(), buffer)
-    plat, ext = platform()
-    fixed = {f"binaries/{plat}/{ident}{ext}": binary or library()} | source_files(SOURCES + HEADERS)
+    fixed = fixed_files(ROTOR_FMU, ident, binary)
+    what = "run-up response" if driving is None else f"torque-driven by a {driving.kind} drive"
 
     def files(guid: str) -> dict[str, bytes]:
         xml = model_description.render(
             table, params, guid=guid, model_name=model.rotor.name, identifier=ident, sources=list(SOURCES),
-            version=_package_version(),
+            version=_package_version(), extra_units=None if driving is None else drive_fmu.UNITS,
             description=f"{model.rotor.name}: {model.rotor.n_elements} elements ({model.scheme}), "
-                        f"{model.n_dof} complex DOF, run-up response in complex coordinates")
+                        f"{model.n_dof} complex DOF, {what} in complex coordinates")
         data, _ = resource.pack(model, params, nodes, ports, buffer, guid=guid)
-        return {"modelDescription.xml": xml, "resources/rotor.bin": data} | fixed
+        out = {"modelDescription.xml": xml, "resources/rotor.bin": data}
+        if drive is not None and driving is not None:
+            out["resources/drive.bin"] = drive_fmu.pack_drive(drive, driving, guid)
+        return out | fixed
 
     _write_atomically(path, files("{" + content_guid(files("{" + BLANK_GUID + "}")) + "}"))
     return path
+
+
+def _drive_parameters(model: Model, excitations, ports, buffer: int, drive: Drive | None,
+                      start_speed: float) -> drive_fmu.DriveParameters | None:
+    """The drive's parameters of a torque-driven FMU (None without a drive), what it refuses refused."""
+    if drive is None:
+        return None
+    drive_fmu.check_drivable(model, list(excitations), ports, buffer)
+    if not (isinstance(start_speed, (int, float)) and start_speed >= 0 and start_speed < float("inf")):
+        raise FMUInputError(f"start_speed: expected a speed >= 0 (rad/s), got {start_speed!r}")
+    drive.check_start(float(start_speed))
+    return drive_fmu.DriveParameters.of(drive, polar_inertia(model.rotor) + drive.inertia, float(start_speed))
 
 
 def source_files(names) -> dict[str, bytes]:

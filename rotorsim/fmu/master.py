@@ -40,9 +40,11 @@ from pathlib import Path
 import numpy as np
 
 from ..assembly import Model
+from ..drive.engine import DrivenRequest, DrivenResult
 from ..profiles import SpeedProfile
 from ..simulation import Progress, RunInterrupted, RunRequest, RunupResult, progress_stride, result_of
 from . import variables as v
+from .driven import check_driven, run_driven_on
 from .errors import FMUInputError
 from .export import build_fmu, default_buffer, library
 from .parameters import FMUParameters
@@ -171,26 +173,37 @@ class FMUEngine:
     output buffer of ``buffer`` samples (default: ``export.default_buffer`` of the nodes
     read, 64 for up to 15 nodes); ``buffer=0``: none, one fmi2DoStep and one
     fmi2GetReal a sample.
+
+    :meth:`run_driven` runs a torque-driven :class:`~rotorsim.drive.engine.DrivenRequest` on a
+    torque-driven FMU of its model and drive (:mod:`rotorsim.fmu.driven`; no output buffer, one
+    fmi2DoStep a sample).
     """
 
     def __init__(self, buffer: int | None = None) -> None:
         self.buffer = buffer
         self.binary: bytes | None = None
-        self._slaves: dict[tuple[Model, tuple[int, ...]], RotorSlave] = {}
+        self._slaves: dict[tuple, RotorSlave] = {}
         self._tmp = tempfile.TemporaryDirectory(prefix="rotorsim-engine-")
 
     def run(self, request: RunRequest, progress: Progress | None = None) -> RunupResult:
         return run_on(self._slave(request), request, progress)
 
-    def _slave(self, request: RunRequest) -> RotorSlave:
-        key = (request.model, tuple(request.wanted_nodes().tolist()))
+    def run_driven(self, driven: DrivenRequest, progress: Progress | None = None) -> DrivenResult:
+        """The torque-driven run ``driven`` through the FMU (rotorsim.fmu.driven: no energy checkpoints)."""
+        check_driven(driven)
+        return run_driven_on(self._slave(driven.request, driven), driven, progress)
+
+    def _slave(self, request: RunRequest, driven: DrivenRequest | None = None) -> RotorSlave:
+        nodes = tuple(request.wanted_nodes().tolist())
+        key: tuple = (request.model, nodes) if driven is None else (request.model, nodes, driven.drive)
         if key not in self._slaves:
             if self.binary is None:
                 self.binary = library()
             path = Path(self._tmp.name) / f"rotor{len(self._slaves)}.fmu"
-            buffer = default_buffer(len(key[1])) if self.buffer is None else self.buffer
-            build_fmu(request.model, path, request.excitations, observe=key[1], internal_step=request.dt,
-                      binary=self.binary, buffer=buffer)
+            buffer = 0 if driven is not None else default_buffer(len(nodes)) if self.buffer is None else self.buffer
+            build_fmu(request.model, path, request.excitations, observe=nodes, internal_step=request.dt,
+                      binary=self.binary, buffer=buffer, drive=None if driven is None else driven.drive,
+                      start_speed=float(request.profile.omega[0]) if driven is not None else 0.0)
             self._slaves[key] = RotorSlave(path)
         return self._slaves[key]
 

@@ -32,10 +32,11 @@ def _real(value: float) -> str:
 
 
 def render(variables: list[Variable], params: FMUParameters, *, guid: str, model_name: str,
-           identifier: str, description: str, sources: list[str], version: str) -> bytes:
-    """The XML document, UTF-8 encoded."""
+           identifier: str, description: str, sources: list[str], version: str,
+           extra_units: dict[str, dict[str, str]] | None = None) -> bytes:
+    """The XML document, UTF-8 encoded (``extra_units``: those of a torque-driven FMU's drive, beside UNITS)."""
     root = header(guid=guid, model_name=model_name, identifier=identifier, description=description,
-                  sources=sources, version=version, units=UNITS, interpolates=True)
+                  sources=sources, version=version, units=UNITS | (extra_units or {}), interpolates=True)
     ET.SubElement(root, "DefaultExperiment", {"startTime": "0.0", "stepSize": _real(params.internal_step)})
     _variables(ET.SubElement(root, "ModelVariables"), variables, params)
     _structure(ET.SubElement(root, "ModelStructure"), variables)

@@ -114,12 +114,14 @@ class RotorSlave:
             self.fmu.setReal(list(real), list(real.values()))
             self.fmu.setInteger(list(integer), list(integer.values()))
 
-    def initialize(self, start: float, stop: float | None, speed: float, slope: float) -> None:
-        """Set up the experiment, set the speed and its slope at ``start``, leave initialization."""
+    def initialize(self, start: float, stop: float | None, speed: float | None = None, slope: float = 0.0) -> None:
+        """Set up the experiment, set the speed and its slope at ``start`` (not for a torque-driven FMU:
+        ``speed`` None, its speed is an output), leave initialization."""
         with self.checked():
             self.fmu.setupExperiment(startTime=start, stopTime=stop)
             self.fmu.enterInitializationMode()
-            self.set_speed(speed, slope)
+            if speed is not None:
+                self.set_speed(speed, slope)
             self.fmu.exitInitializationMode()
 
     # ---- the hot calls (inside ``checked``) -------------------------------------------

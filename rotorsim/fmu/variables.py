@@ -23,6 +23,12 @@ DAMPING_ALPHA, DAMPING_BETA = 10, 11
 GRAVITY = 12
 UNBALANCE_NODE, BACKWARD_NODE, RATIO_NODE = 13, 14, 15
 SAMPLE_EVERY, SAMPLES_IN_BUFFER = 16, 17
+#: A torque-driven FMU's (rotorsim.fmu.drive_fmu): its curve (Integer), the torque input, the drive's outputs,
+#: and the drive's Real parameters (CURVE_A .. CURVE_C: the curve's numbers, named by its kind).
+DRIVE_CURVE = 19
+TORQUE, MOTOR_TORQUE, UNBALANCE_TORQUE, SPIN_ACCELERATION = 20, 21, 22, 23
+CURVE_A, CURVE_B, CURVE_C = 30, 31, 32
+LOAD_TORQUE, DRAG, INERTIA, RAMP, START_SUPPLY, START_SPEED = 33, 34, 35, 36, 37, 38
 OUTPUTS = 100
 PORTS = 1_000_000_000
 BUFFER = 2_000_000_000
@@ -40,7 +46,7 @@ class Variable:
     description: str
     min: float | int | None = None
     max: float | int | None = None
-    start: int | None = None        # a parameter's start value when it is not one of FMUParameters
+    start: float | int | None = None    # a parameter's start value when it is not one of FMUParameters
     discrete: bool = False          # an output that changes only at communication points
 
     @property
@@ -134,16 +140,22 @@ def port_variables(ports, positions) -> list[Variable]:
     return out
 
 
-def variables(observed, positions, labels, free_nodes: list[int]) -> list[Variable]:
+def variables(observed, positions, labels, free_nodes: list[int], driven: bool = False) -> list[Variable]:
     """All variables, in modelDescription order, for observed nodes with their positions (m) and labels;
-    the node parameters accept ``free_nodes`` (declared min/max: the first and last of them)."""
-    out = [
-        Variable("speed", SPEED, "Real", "input", "rad/s",
-                 "spin speed W; within a step W(t) = speed + W' (t - t_c) with W' from "
-                 "fmi2SetRealInputDerivatives (order 1; 0 until set, then held until set again: the value and "
-                 "its derivative may be set in either order)"),
-        Variable("angle", ANGLE, "Real", "output", "rad", "spin angle phi, the exact integral of W dt"),
-    ]
+    the node parameters accept ``free_nodes`` (declared min/max: the first and last of them).  ``driven``:
+    a torque-driven FMU, whose speed is an output (its drive's variables: rotorsim.fmu.drive_fmu)."""
+    if driven:
+        out = [Variable("speed", SPEED, "Real", "output", "rad/s",
+                        "spin speed W, from the torque balance of the drive and the rotor (start_speed at the start)"),
+               Variable("angle", ANGLE, "Real", "output", "rad", "spin angle phi, the integral of W dt")]
+    else:
+        out = [
+            Variable("speed", SPEED, "Real", "input", "rad/s",
+                     "spin speed W; within a step W(t) = speed + W' (t - t_c) with W' from "
+                     "fmi2SetRealInputDerivatives (order 1; 0 until set, then held until set again: the value and "
+                     "its derivative may be set in either order)"),
+            Variable("angle", ANGLE, "Real", "output", "rad", "spin angle phi, the exact integral of W dt"),
+        ]
     damping = (DAMPING_ALPHA, DAMPING_BETA)
     out += [Variable(name, vr, "Real", "parameter", unit, text, min=0.0 if vr in damping else None)
             for vr, name, unit, text in REAL_PARAMETERS]

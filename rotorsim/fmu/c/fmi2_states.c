@@ -9,7 +9,7 @@
 
 #include "fmi2_frame.h"
 
-#define STATE_MAGIC "RSFMUST2"  /* 2: six values per port (PORT_STRIDE) */
+#define STATE_MAGIC "RSFMUST3"  /* 3: the spin state and the drive's parameters; 2: six values per port */
 
 struct Saved {
     struct Saved *next;

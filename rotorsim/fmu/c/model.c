@@ -26,6 +26,7 @@ void model_reset(Model *m) {
     memset(m->port_in, 0, PORT_BYTES(m->d));
     buffer_clear(m);
     m->c_ok = m->s0_ok = 0;
+    if (m->d->drive) m->s.speed = m->s.p.start_speed;   /* torque-driven: the spin starts at W0 */
 }
 
 int model_new(const char *resource_dir, Model **out, char *msg, size_t len) {
@@ -34,6 +35,12 @@ int model_new(const char *resource_dir, Model **out, char *msg, size_t len) {
     snprintf(resource_path, sizeof resource_path, "%s/%s", resource_dir, ROTOR_RESOURCE_FILE);
     RotorData *d = NULL;
     if (rotor_data_read(resource_path, &d, msg, len)) return -1;
+    char drive_path[4200];
+    snprintf(drive_path, sizeof drive_path, "%s/%s", resource_dir, DRIVE_RESOURCE_FILE);
+    if (drive_data_read(drive_path, d, msg, len)) {
+        rotor_data_free(d);
+        return -1;
+    }
     char why[400];
     if (model_check_params(d, &d->defaults, why, sizeof why)) {
         snprintf(msg, len, "resource file '%s': bad default: %s", resource_path, why);
@@ -43,7 +50,7 @@ int model_new(const char *resource_dir, Model **out, char *msg, size_t len) {
     Model *m = calloc(1, sizeof *m);
     const size_t n = (size_t)d->n_dof, band = n * (size_t)(2 * d->kd + 1);
     if (m) {
-        m->z = malloc((8 * n + band) * sizeof(cplx));
+        m->z = malloc((10 * n + band) * sizeof(cplx));
         m->C = malloc(2 * band * sizeof(double));
         m->port_in = malloc(PORT_BYTES(d) + 1);
         m->buf = malloc(BUFFER_BYTES(d) + 1);
@@ -60,6 +67,7 @@ int model_new(const char *resource_dir, Model **out, char *msg, size_t len) {
     m->v = m->z + n; m->a = m->v + n;
     m->rpiv = m->a + n; m->rhs = m->rpiv + n; m->zs = m->rhs + n; m->vs = m->zs + n;
     m->w = m->vs + n; m->S = m->w + n;
+    m->rhs2 = m->S + band; m->gz = m->rhs2 + n;
     m->S0 = m->C + band;
     if (m->Sr) m->blk = m->Sr + 2 * n * (size_t)(4 * d->kd + 4);
     model_reset(m);
@@ -106,8 +114,10 @@ int model_state_check(const Model *m, const void *blob, char *msg, size_t len) {
     }
     if (!isfinite(s.time) || !isfinite(s.speed) || !isfinite(s.speed_der) || !isfinite(s.angle) ||
         !isfinite(s.a_speed) || !isfinite(s.a_speed_der) || !isfinite(s.origin) || (s.started != 0 && s.started != 1) ||
+        !isfinite(s.accel) || !isfinite(s.torque) || !isfinite(s.a_torque) ||
         s.n_buffered < 0 || s.n_buffered > m->d->buffer) {
-        snprintf(msg, len, "the state holds a non-finite time, speed or angle, or a bad sample count");
+        snprintf(msg, len, "the state holds a non-finite time, speed, angle, spin acceleration or torque, or a bad "
+                 "sample count");
         return -1;
     }
     double ports[PORT_STRIDE * 64];

@@ -31,6 +31,23 @@
 #define VR_RATIO_NODE 15
 #define VR_SAMPLE_EVERY 16
 #define VR_SAMPLES_IN_BUFFER 17
+/* A torque-driven FMU (resources/drive.bin; model_drive.c): speed becomes an output, and these exist. */
+#define VR_DRIVE_CURVE 19
+#define VR_TORQUE 20
+#define VR_MOTOR_TORQUE 21
+#define VR_UNBALANCE_TORQUE 22
+#define VR_SPIN_ACCELERATION 23
+/* The drive's Real parameters: the curve's numbers (dc: stall_torque, no_load_speed; induction:
+ * breakdown_torque, synchronous_speed, breakdown_slip), then load_torque .. start_speed. */
+#define VR_CURVE_A 30
+#define VR_CURVE_B 31
+#define VR_CURVE_C 32
+#define VR_LOAD_TORQUE 33
+#define VR_DRAG 34
+#define VR_INERTIA 35
+#define VR_RAMP 36
+#define VR_START_SUPPLY 37
+#define VR_START_SPEED 38
 /* Outputs of observed node k: x at VR_OUTPUTS + 3k, y at + 1, amplitude at + 2. */
 #define VR_OUTPUTS 100
 /* Port k (model_ports.c): fx, fy, x, y, vx, vy at VR_PORTS + 6k + 0 .. 5. */
@@ -63,7 +80,7 @@ ROTORSIM_INTERNAL void model_set_integer(Model *m, unsigned vr, int value);
  * fmi2ExitInitializationMode, after which the parameters are fixed: the order the importer set them in
  * does not matter (fmpy's start values, for one, set one variable a call). */
 ROTORSIM_INTERNAL int model_check_parameters(const Model *m, char *msg, size_t len);
-/* d^order speed/dt^order: only order 1 of the speed input. */
+/* d^order speed/dt^order: only order 1 of the speed input (and of the ports' forces). */
 ROTORSIM_INTERNAL int model_check_input_derivative(const Model *m, unsigned vr, int order, double value, char *msg, size_t len);
 ROTORSIM_INTERNAL void model_set_input_derivative(Model *m, unsigned vr, double value);
 
@@ -76,7 +93,8 @@ ROTORSIM_INTERNAL void model_set_time(Model *m, double t);
  * buffers the outputs there (model_buffer.c). */
 ROTORSIM_INTERNAL int model_do_step(Model *m, double tc, double H, char *msg, size_t len);
 
-/* The state as a flat blob (parameters, time, inputs, angle, z, v, a, port inputs). */
+/* The state as a flat blob (parameters, time, inputs, angle, spin speed and acceleration, z, v, a,
+ * port inputs). */
 ROTORSIM_INTERNAL size_t model_state_size(const Model *m);
 ROTORSIM_INTERNAL void model_state_save(const Model *m, void *blob);
 ROTORSIM_INTERNAL int model_state_check(const Model *m, const void *blob, char *msg, size_t len);

@@ -2,8 +2,8 @@
  * (model.c: life cycle and state blob; model_variables.c: get/set by value
  * reference; model_step.c: the Newmark step; model_buffer.c: fmi2DoStep's step and
  * the output buffer; model_ports.c: the ports;
- * model_bearings.c: the real interleaved step of a rotor with bearings) and by
- * nothing else. */
+ * model_bearings.c: the real interleaved step of a rotor with bearings;
+ * model_drive.c: the torque-driven step) and by nothing else. */
 #ifndef ROTORSIM_MODEL_PRIVATE_H
 #define ROTORSIM_MODEL_PRIVATE_H
 
@@ -14,11 +14,15 @@
 
 /* The part of the state that is not z, v, a: saved and restored as it is.
  * `started`: a holds the acceleration the equation of motion gives at the
- * inputs (a_speed, a_speed_der); an input that differs makes it recomputed. */
+ * inputs (a_speed, a_speed_der); an input that differs makes it recomputed.
+ * Torque-driven (d->drive): speed, angle and accel (the spin acceleration) are
+ * the spin's state, torque the external torque input and a_torque the one a and
+ * accel were computed for. */
 typedef struct {
     RotorParams p;
     double time, speed, speed_der, angle;
     double a_speed, a_speed_der;
+    double accel, torque, a_torque;
     double origin;                      /* the sample grid's first point: the experiment's start time */
     int started, n_dof, n_buffered;     /* n_buffered: samples in the buffer after the last step */
 } Scalars;
@@ -28,6 +32,7 @@ struct Model {
     Scalars s;
     cplx *z, *v, *a;                    /* state */
     cplx *S, *rpiv, *rhs, *zs, *vs, *w; /* work */
+    cplx *rhs2, *gz;                    /* work of the torque-driven step: d rhs / d accel, G z* */
     double *C, *S0;                     /* C for (c_alpha, c_beta), S0 = M + h/2 C + h^2/4 K for s0_h */
     double *port_in;                    /* state: PORT_STRIDE values per port (model_ports.c) */
     double *buf;                        /* state: the output buffer, d->buffer rows of 1 + 2 n_obs (NaN: empty) */
@@ -43,6 +48,23 @@ struct Model {
 /* The step of model_do_step without the buffer: from tc to tc + H in ceil(H / internal_step) equal
  * internal steps (model_step.c). */
 ROTORSIM_INTERNAL int model_advance(Model *m, double tc, double H, char *msg, size_t len);
+/* The step's matrices: C for the current damping (step_damping), and S0 = M + h/2 C + h^2/4 K for h
+ * with it (step_matrices); rhs = f(W, W', phi) - C vs - K zs + j G w at the work vectors zs, vs, w
+ * (model_step.c). */
+ROTORSIM_INTERNAL void step_damping(Model *m);
+ROTORSIM_INTERNAL void step_matrices(Model *m, double h);
+ROTORSIM_INTERNAL void step_rhs(Model *m, double W, double dW, double phi);
+/* S = real_part - j sigma G (band storage), factored in place into m->S, m->rpiv: 0, or -1 at a zero pivot. */
+ROTORSIM_INTERNAL int step_factor(Model *m, const double *real_part, double sigma);
+
+/* The torque-driven rotor (model_drive.c), used only when d->drive: the steps of model_advance
+ * (`steps` internal steps of h from tc to tc + H), the start (a and accel from the equations at
+ * h = 0, at the current state and inputs), and the outputs at the current state. */
+ROTORSIM_INTERNAL int drive_advance(Model *m, double tc, double H, long steps, double h, char *msg, size_t len);
+ROTORSIM_INTERNAL int drive_start(Model *m);
+ROTORSIM_INTERNAL double drive_motor_torque(const Model *m);
+ROTORSIM_INTERNAL double drive_unbalance_torque(const Model *m);
+
 /* Empty the output buffer (every value NaN, no samples). */
 ROTORSIM_INTERNAL void buffer_clear(Model *m);
 /* Values per buffered sample: the angle, then x, y of each observed node. */

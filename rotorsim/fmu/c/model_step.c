@@ -22,7 +22,9 @@
  *   gravity    -j g (M t) on every DOF, t the rigid translation (rotorsim/static.py)
  *   ports      fx + j fy at each port's node (model_ports.c)
  * A rotor with bearings takes the same steps in real interleaved coordinates
- * (model_bearings.c: two hooks, in right_hand_side and solve).
+ * (model_bearings.c: two hooks, in step_rhs and solve).  A torque-driven rotor
+ * (a drive in the resources) takes the steps of model_drive.c instead, on the same
+ * matrices and right-hand side.
  */
 #include <math.h>
 #include <stdio.h>
@@ -30,7 +32,7 @@
 
 #include "model_private.h"
 
-static void ensure_matrices(Model *m, double h) {
+void step_damping(Model *m) {
     const RotorData *d = m->d;
     const size_t band = (size_t)d->n_dof * (size_t)(2 * d->kd + 1);
     const double alpha = m->s.p.alpha, beta = m->s.p.beta;
@@ -38,6 +40,12 @@ static void ensure_matrices(Model *m, double h) {
         for (size_t k = 0; k < band; k++) m->C[k] = (alpha * d->M[k] + beta * d->K[k]) + d->Cs[k];
         m->c_alpha = alpha; m->c_beta = beta; m->c_ok = 1; m->s0_ok = 0;
     }
+}
+
+void step_matrices(Model *m, double h) {
+    const RotorData *d = m->d;
+    const size_t band = (size_t)d->n_dof * (size_t)(2 * d->kd + 1);
+    step_damping(m);
     if (!m->s0_ok || m->s0_h != h) {
         for (size_t k = 0; k < band; k++) m->S0[k] = d->M[k] + (h / 2) * m->C[k] + (h * h / 4) * d->K[k];
         m->s0_h = h; m->s0_ok = 1;
@@ -70,7 +78,7 @@ static void add_forces(Model *m, double W, double dW, double phi) {
 }
 
 /* rhs = f - C vs - K zs + j G w */
-static void right_hand_side(Model *m, double W, double dW, double phi) {
+void step_rhs(Model *m, double W, double dW, double phi) {
     const RotorData *d = m->d;
     const int n = d->n_dof, kd = d->kd, bw = 2 * kd + 1;
     for (int i = 0; i < n; i++) {
@@ -90,15 +98,21 @@ static void right_hand_side(Model *m, double W, double dW, double phi) {
     if (d->n_bearings) bearings_rhs(m, W);
 }
 
-static int solve(Model *m, const double *real_part, double sigma, double hc, double hk) {
+/* S = real_part - j sigma G, factored in place (band LU with its pivots rpiv). */
+int step_factor(Model *m, const double *real_part, double sigma) {
     const RotorData *d = m->d;
-    if (d->n_bearings) return bearings_solve(m, real_part, sigma, hc, hk);
     const size_t band = (size_t)d->n_dof * (size_t)(2 * d->kd + 1);
     for (size_t k = 0; k < band; k++) {
         m->S[k].re = real_part[k];
         m->S[k].im = -sigma * d->G[k];
     }
-    if (band_lu(m->S, m->rpiv, d->n_dof, d->kd)) return -1;
+    return band_lu(m->S, m->rpiv, d->n_dof, d->kd) ? -1 : 0;
+}
+
+static int solve(Model *m, const double *real_part, double sigma, double hc, double hk) {
+    const RotorData *d = m->d;
+    if (d->n_bearings) return bearings_solve(m, real_part, sigma, hc, hk);
+    if (step_factor(m, real_part, sigma)) return -1;
     band_solve(m->S, m->rpiv, d->n_dof, d->kd, m->rhs);
     return 0;
 }
@@ -113,7 +127,7 @@ static int consistent_acceleration(Model *m) {
         m->w[i].re = W * m->v[i].re + 0.5 * dW * m->z[i].re;
         m->w[i].im = W * m->v[i].im + 0.5 * dW * m->z[i].im;
     }
-    right_hand_side(m, W, dW, m->s.angle);
+    step_rhs(m, W, dW, m->s.angle);
     port_forces_add(m, 0.0);
     if (solve(m, m->d->M, 0.0, 0.0, 0.0)) return -1;
     memcpy(m->a, m->rhs, (size_t)n * sizeof(cplx));
@@ -142,7 +156,7 @@ static int newmark(Model *m, double h, double tau) {
         m->w[i].re = W * vs.re + 0.5 * dW * zs.re;
         m->w[i].im = W * vs.im + 0.5 * dW * zs.im;
     }
-    right_hand_side(m, W, dW, phi);
+    step_rhs(m, W, dW, phi);
     port_forces_add(m, tau);
     if (solve(m, m->S0, hh * W + h * h / 8 * dW, hh, q)) return -1;
     for (int i = 0; i < n; i++) {
@@ -172,7 +186,8 @@ int model_advance(Model *m, double tc, double H, char *msg, size_t len) {
     long steps = (long)ceil(ratio - GRID_SNAP);
     if (steps < 1) steps = 1;
     const double h = H / (double)steps;
-    ensure_matrices(m, h);
+    step_matrices(m, h);
+    if (m->d->drive) return drive_advance(m, tc, H, steps, h, msg, len);
     if (inputs_changed(m) && consistent_acceleration(m)) {
         snprintf(msg, len, "the mass matrix is singular (zero pivot)");
         return -1;

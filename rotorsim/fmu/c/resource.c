@@ -49,7 +49,7 @@ static int fail(char *msg, size_t len, const char *what, const char *path) {
     return -1;
 }
 
-static uint32_t crc32_of(const unsigned char *p, size_t n) {
+uint32_t resource_crc32(const unsigned char *p, size_t n) {
     uint32_t table[256];
     for (uint32_t i = 0; i < 256; i++) {
         uint32_t c = i;
@@ -66,7 +66,7 @@ static uint64_t u64(const unsigned char *p) { uint64_t v; memcpy(&v, p, 8); retu
 static int32_t i32(const unsigned char *p) { int32_t v; memcpy(&v, p, 4); return v; }
 static double f64(const unsigned char *p) { double v; memcpy(&v, p, 8); return v; }
 
-static unsigned char *slurp(const char *path, size_t *size, char *msg, size_t len) {
+unsigned char *resource_slurp(const char *path, size_t *size, char *msg, size_t len) {
     FILE *f = fopen(path, "rb");
     if (!f) {
         char what[256];
@@ -130,7 +130,7 @@ static int check_header(const unsigned char *b, size_t size, const char *path, c
                  (unsigned long long)expected, (unsigned long long)u64(b + 16), size);
         return fail(msg, len, what, path);
     }
-    if (crc32_of(b, size - 4) != u32(b + size - 4)) return fail(msg, len, "corrupt (CRC-32 mismatch)", path);
+    if (resource_crc32(b, size - 4) != u32(b + size - 4)) return fail(msg, len, "corrupt (CRC-32 mismatch)", path);
     const uint64_t buffer = u32(b + fixed - 4 - 8ull * n_dof);
     if (buffer * (1ull + 2ull * n_obs) > ROTOR_MAX_BUFFER_VALUES) {
         snprintf(what, sizeof what, "Expected buffer * (1 + 2 n_obs) <= %u values but buffer = %llu with n_obs = %u",
@@ -221,7 +221,7 @@ int rotor_data_read(const char *path, RotorData **out, char *msg, size_t len) {
     *out = NULL;
     if (*(const unsigned char *)&one != 1) return fail(msg, len, "big-endian hosts are not supported", path);
     size_t size = 0;
-    unsigned char *b = slurp(path, &size, msg, len);
+    unsigned char *b = resource_slurp(path, &size, msg, len);
     if (!b) return -1;
     if (check_header(b, size, path, msg, len) != 0) { free(b); return -1; }
     RotorData *d = alloc_data(b);
@@ -251,5 +251,7 @@ void rotor_data_free(RotorData *data) {
     free(data->node_dof);
     free(data->bearings);
     free(data->bearing_values);
+    if (data->drive) free(data->drive->speed);
+    free(data->drive);
     free(data);
 }

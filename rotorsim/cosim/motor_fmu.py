@@ -1,0 +1,141 @@
+"""A drive as an FMI 2.0 co-simulation FMU: its torque-speed curve, for a torque-driven rotor FMU.
+
+The curve of :mod:`rotorsim.drive.curves` at the input speed and the FMU's time (docs/torque-drive.md)::
+
+    torque = motor(W, s(t)) - load_torque - drag W
+
+Input ``speed`` (rad/s); outputs ``torque`` (the net torque the rotor receives, N m), ``motor_torque``
+(N m) and ``supply`` (the ramp's fraction); fixed parameters ``load_torque``, ``drag``, ``ramp``,
+``start_supply`` and the curve's own numbers (a DC motor's ``stall_torque`` and ``no_load_speed``, an
+induction motor's ``breakdown_torque``, ``synchronous_speed`` and ``breakdown_slip``; a table's points are
+in the resource).  The outputs follow the input directly (direct feedthrough, declared in
+ModelStructure); a step only advances the time.  The C model is ``c/motor_model.c`` behind the rotor
+FMU's own FMI layer (``c/fmi2_*.c``).
+
+``resources/motor.txt`` carries the GUID, the type and the parameters' defaults, as text (numbers as
+Python's ``repr`` writes them, read with '.' as the decimal point whatever the host's locale), and a
+table's PCHIP pieces (scipy's ``PchipInterpolator.c``: ``x c0 c1 c2 c3`` per line, the last line the end
+speed and the end torque)::
+
+    rotorsim-motor 1
+    guid <the modelDescription's guid>
+    type dc
+    load_torque 0.0
+    ...
+
+Examples
+--------
+>>> import tempfile, zipfile, pathlib
+>>> from rotorsim.drive.curves import DCMotor, Drive
+>>> with tempfile.TemporaryDirectory() as tmp:
+...     path = build_motor_fmu(pathlib.Path(tmp) / "motor.fmu", Drive(DCMotor(4.5, 300.0)))
+...     names = zipfile.ZipFile(path).namelist()
+>>> "resources/motor.txt" in names, "sources/motor_model.c" in names
+(True, True)
+"""
+from __future__ import annotations
+
+import xml.etree.ElementTree as ET
+from pathlib import Path
+
+from scipy.interpolate import PchipInterpolator
+
+from ..clibs import MOTOR_FMU
+from ..drive.curves import DCMotor, Drive, InductionMotor, TableCurve
+from ..fmu.export import (
+    BLANK_GUID,
+    _package_version,
+    _write_atomically,
+    content_guid,
+    fixed_files,
+    library,
+    model_identifier,
+)
+from ..fmu.model_description import document, header
+
+SOURCES = MOTOR_FMU.sources
+
+#: (name, value reference, causality, unit, description); mirrors c/motor_model.c.
+VARIABLES = (
+    ("speed", 0, "input", "rad/s", "the rotor's spin speed"),
+    ("torque", 1, "output", "N.m", "the net torque on the rotor: motor - load_torque - drag speed"),
+    ("motor_torque", 2, "output", "N.m", "the motor's torque at the speed and the supply"),
+    ("supply", 3, "output", "1", "the supply fraction s(t): start_supply rising to 1 over ramp"),
+    ("load_torque", 4, "parameter", "N.m", "constant load torque, against the spin"),
+    ("drag", 5, "parameter", "N.m.s", "viscous drag"),
+    ("ramp", 6, "parameter", "s", "the supply's ramp time (0: full supply from t = 0)"),
+    ("start_supply", 7, "parameter", "1", "the supply fraction at t = 0, with a ramp"),
+    ("stall_torque", 8, "parameter", "N.m", "DC motor: torque at rest at full supply"),
+    ("no_load_speed", 9, "parameter", "rad/s", "DC motor: speed of zero torque at full supply"),
+    ("breakdown_torque", 10, "parameter", "N.m", "induction motor: Kloss's breakdown torque"),
+    ("synchronous_speed", 11, "parameter", "rad/s", "induction motor: synchronous speed at full supply"),
+    ("breakdown_slip", 12, "parameter", "1", "induction motor: slip of the breakdown torque"),
+)
+UNITS = {"rad/s": {"rad": "1", "s": "-1"}, "N.m": {"kg": "1", "m": "2", "s": "-2"},
+         "N.m.s": {"kg": "1", "m": "2", "s": "-1"}, "s": {"s": "1"}}
+#: Each curve's own parameters.
+OWN = {DCMotor: ("stall_torque", "no_load_speed"),
+       InductionMotor: ("breakdown_torque", "synchronous_speed", "breakdown_slip"), TableCurve: ()}
+COMMON = ("load_torque", "drag", "ramp", "start_supply")
+
+
+def motor_library() -> bytes:
+    """The motor FMU's shared library, built at install time (``rotorsim.clibs.MOTOR_FMU``)."""
+    return library(MOTOR_FMU, "motor FMU")
+
+
+def parameters(drive: Drive) -> dict[str, float]:
+    """The FMU's parameter values of ``drive``, in resource order."""
+    own = {name: float(getattr(drive.curve, name)) for name in OWN[type(drive.curve)]}
+    return {name: float(getattr(drive, name)) for name in COMMON} | own
+
+
+def _table_lines(curve: TableCurve) -> str:
+    pchip = PchipInterpolator(curve.speed, curve.torque_values)
+    rows = [(x, *pchip.c[:, i]) for i, x in enumerate(pchip.x[:-1])]
+    rows.append((curve.speed[-1], 0.0, 0.0, 0.0, curve.torque_values[-1]))
+    return f"points {len(rows)}\n" + "".join(" ".join(repr(float(v)) for v in row) + "\n" for row in rows)
+
+
+def build_motor_fmu(path, drive: Drive, binary: bytes | None = None) -> Path:
+    """Write ``drive`` as an FMU to ``path`` (atomically) and return the path (module docstring)."""
+    path = Path(path)
+    values = parameters(drive)
+    ident = model_identifier(path)
+    fixed = fixed_files(MOTOR_FMU, ident, binary, "motor FMU")
+    table = _table_lines(drive.curve) if isinstance(drive.curve, TableCurve) else ""
+
+    def files(guid: str) -> dict[str, bytes]:
+        text = (f"rotorsim-motor 1\nguid {guid}\ntype {drive.kind}\n"
+                + "".join(f"{k} {v!r}\n" for k, v in values.items()) + table)
+        return {"modelDescription.xml": _model_description(guid, ident, drive, values),
+                "resources/motor.txt": text.encode(), **fixed}
+
+    _write_atomically(path, files(content_guid(files(BLANK_GUID))))
+    return path
+
+
+def _model_description(guid: str, identifier: str, drive: Drive, values: dict[str, float]) -> bytes:
+    root = header(guid=guid, model_name=f"rotorsim drive: {drive.name}", identifier=identifier,
+                  description=f"a {drive.kind} drive's torque-speed curve: torque = motor - load - drag speed",
+                  sources=SOURCES, version=_package_version(), units=UNITS, interpolates=False)
+    mv = ET.SubElement(root, "ModelVariables")
+    listed = [v for v in VARIABLES if v[2] != "parameter" or v[0] in values]
+    for name, vr, causality, unit, text in listed:
+        attrs = {"name": name, "valueReference": str(vr), "description": text, "causality": causality,
+                 "variability": "fixed" if causality == "parameter" else "continuous"}
+        if causality == "parameter":
+            attrs["initial"] = "exact"
+        body = {} if unit == "1" else {"unit": unit}
+        if causality != "output":
+            body["start"] = repr(values.get(name, 0.0))
+        ET.SubElement(ET.SubElement(mv, "ScalarVariable", attrs), "Real", body)
+    structure = ET.SubElement(root, "ModelStructure")
+    index = {name: str(i) for i, (name, *_) in enumerate(listed, 1)}
+    params = " ".join(index[name] for name in values)
+    for tag, extra in (("Outputs", ""), ("InitialUnknowns", " " + params)):
+        group = ET.SubElement(structure, tag)
+        for name in ("torque", "motor_torque"):
+            ET.SubElement(group, "Unknown", {"index": index[name], "dependencies": "1" + extra})
+        ET.SubElement(group, "Unknown", {"index": index["supply"], "dependencies": extra.strip()})
+    return document(root)

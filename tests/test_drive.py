@@ -271,7 +271,6 @@ def test_runup_with_weak_and_strong_drives(tmp_path, capsys):
 
 @pytest.mark.parametrize("extra, message", [
     (["--to", "100"], "--to: with --drive the speed comes from the torque balance"),
-    (["--engine", "cosim"], "torque-driven runs take the python or the fmu engine"),
     (["--excitation", "backward"], "a torque-driven run takes an unbalance"),
     (["--capture-band", "150"], "--capture-band must be between 0 and 100"),
 ])
@@ -279,6 +278,15 @@ def test_runup_drive_usage_errors(capsys, extra, message):
     assert main(["runup", ROTOR, "--drive", WEAK, "--duration", "1", "--no-log", *extra]) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and message in err[0]
+
+
+def test_runup_drive_engines_on_bearings(capsys):
+    """Only the numpy engine steps a torque-driven rotor on bearings; the FMU engines say so."""
+    for engine in ("fmu", "cosim"):
+        assert main(["runup", "verification/cases/two-disc-anisotropic.toml", "--drive", WEAK, "--duration", "0.01",
+                     "--no-log", "--engine", engine]) == 2
+        err = capsys.readouterr().err.strip()
+        assert f"--engine {engine}: the torque-driven FMU takes a rotor without bearings" in err and "\n" not in err
 
 
 def test_runup_drive_that_cannot_start(tmp_path, capsys):

@@ -10,6 +10,7 @@ from ..cosim.engine import step_nanoseconds
 from ..cosim.ports import amb_supports
 from ..cosim.system import build_system, read_system
 from ..errors import RotorWarning
+from ..excitation import DEFAULT_ME, Unbalance
 from .common import UsageError, add_rotor_args, finite_float, load_model, print_json, writable_target
 from .diagnostics_args import add_diagnostics_args
 from .excitation_args import add_excitation_args, excitation_from_args, parse_excitation
@@ -34,15 +35,21 @@ def register(sub) -> None:
     add_excitation_args(p)
     p.add_argument("--internal-step", type=finite_float, metavar="H",
                    help="the rotor FMU's internal step (s; default: omega h = 0.03 for the two lowest modes)")
+    p.add_argument("--drive", metavar="DRIVE.toml",
+                   help="a torque-driven system instead: the torque-driven rotor FMU and the drive's FMU "
+                        "(docs/torque-drive.md, section 8)")
+    p.add_argument("--from", dest="start", type=finite_float, metavar="W0",
+                   help="--drive: the spin speed at the start (in --units; default 0)")
+    add_units_arg(p, "start")
     p.set_defaults(run=run_system_cmd)
 
     p = sub.add_parser("cosim", help="run an SSP system of `rotorsim system` in libcosim over a speed ramp")
     p.add_argument("ssp", metavar="SYSTEM.ssp", help="the package written by `rotorsim system`")
-    p.add_argument("--from", dest="start", type=finite_float, required=True, metavar="W0",
-                   help="spin speed at the start (in --units)")
-    p.add_argument("--to", dest="stop", type=finite_float, required=True, metavar="W1",
-                   help="spin speed at the end (in --units)")
-    how = p.add_mutually_exclusive_group(required=True)
+    p.add_argument("--from", dest="start", type=finite_float, metavar="W0",
+                   help="spin speed at the start (in --units; a torque-driven system starts at its own)")
+    p.add_argument("--to", dest="stop", type=finite_float, metavar="W1",
+                   help="spin speed at the end (in --units; not for a torque-driven system)")
+    how = p.add_mutually_exclusive_group()
     how.add_argument("--rate", type=finite_float, metavar="A", help="sweep rate (--units per second, > 0)")
     how.add_argument("--duration", type=finite_float, metavar="T", help="duration (s)")
     p.add_argument("--communication-step", type=finite_float, metavar="H",
@@ -74,10 +81,14 @@ def run_amb_fmu(args) -> int:
 
 
 def run_system_cmd(args) -> int:
+    if args.drive is None and args.start is not None:
+        raise UsageError("--from belongs to --drive (a speed-ramp system gets its speeds from `rotorsim cosim`)")
     model = load_model(args)
     out = writable_target("--out", args.out, (".ssp",))
     excitation, node = excitation_from_args(args, model)
     step = internal_step(args, model)
+    if args.drive is not None:
+        return _driven_system(args, model, excitation, node, step, out)
     at = float(model.node_positions[node])
     build_system(model, out, [excitation], internal_step=step,
                  notes={"excitation": args.excitation, "amplitude": args.amplitude, "at": at})
@@ -100,6 +111,32 @@ def run_system_cmd(args) -> int:
     return 0
 
 
+def _driven_system(args, model, excitation, node: int, step: float, out) -> int:
+    """``system --drive``: the torque-driven rotor FMU and the drive's FMU (rotorsim.cosim.driven_system)."""
+    from ..cosim.driven_system import build_driven_system
+    from ..drive.curves import DriveError
+    from ..drive.files import load_drive
+
+    if args.excitation != "unbalance":
+        raise UsageError(f"--excitation {args.excitation}: a torque-driven system takes an unbalance")
+    drive = load_drive(args.drive)
+    start = args.start or 0.0
+    try:
+        build_driven_system(model, out, [excitation], drive, start, internal_step=step)
+    except DriveError as err:
+        raise UsageError(f"{args.drive}: drive: {err}") from None
+    at = float(model.node_positions[node])
+    doc = {"rotor": model.rotor.name, "ssp": str(out), "drive": drive.name, "drive_type": drive.kind,
+           "start_speed": start, "node_at": at, "internal_step": step}
+    if args.json:
+        print_json(doc)
+        return 0
+    print(f"{model.rotor.name}: torque-driven system written to {out} (the rotor FMU, its speed an output and its "
+          f"torque an input, and the {drive.kind} drive's FMU; internal step {step:.3g} s); run it with "
+          f"`rotorsim cosim {out} --duration T`")
+    return 0
+
+
 def _loop_at_rest(model, step: float) -> dict:
     """The co-simulated loop at rest at the package's internal step, its controllers as the package holds them
     (uncompensated: `rotorsim cosim` sets their lead for its run), and its largest stable step."""
@@ -115,6 +152,12 @@ def run_cosim(args) -> int:
     from .time_cmds import ramp_error, run_and_report
 
     info = read_system(args.ssp)
+    if "drive" in info.notes:
+        return _run_driven_package(args, info)
+    if args.start is None or args.stop is None:
+        raise UsageError("give --from W0 and --to W1 (the speed ramp of the run)")
+    if args.rate is None and args.duration is None:
+        raise UsageError("give --rate A or --duration T")
     try:
         profile = SpeedProfile.ramp(args.start, args.stop, rate=args.rate, duration=args.duration)
     except ProfileError as err:
@@ -132,6 +175,31 @@ def run_cosim(args) -> int:
                           extra={"communication_step": H, "compensation": choice.lead > 0,
                                  "loop": choice.as_dict() if choice.analyses else None},
                           lines=lines)
+
+
+def _run_driven_package(args, info) -> int:
+    """``cosim`` of a torque-driven package: its drive from its own start speed for --duration, reported as
+    ``runup --drive`` reports (rotorsim.cli.drive_cmds)."""
+    from ..cosim.driven_system import read_driven_system
+    from .drive_cmds import run_driven
+
+    for flag, given in (("--from", args.start), ("--to", args.stop), ("--rate", args.rate)):
+        if given is not None:
+            raise UsageError(f"{flag}: {args.ssp} is torque-driven: its speed comes from the torque balance, from its "
+                             "own start speed; give --duration T")
+    if args.duration is None or args.duration <= 0:
+        raise UsageError(f"{args.ssp} is torque-driven: give --duration T (s, > 0)")
+    system = read_driven_system(args.ssp)
+    model = system.model
+    notes = info.notes
+    excitation = Unbalance(float(notes.get("at", 0.0)), float(notes.get("amplitude", DEFAULT_ME)))
+    node = model.rotor.node_at(excitation.at)
+    H = step_nanoseconds(args.communication_step or system.internal_step) * 1e-9
+    run_args = argparse.Namespace(**{**vars(args), "start": system.start_speed}, rotor=args.ssp, scheme=model.scheme,
+                                  engine="cosim", excitation="unbalance", amplitude=excitation.me, drive=args.ssp,
+                                  dt=system.internal_step, allow_coarse_step=True, capture_band=None,
+                                  capture_time=None, gravity=0.0)
+    return run_driven(run_args, model, excitation, node, system.drive, package=args.ssp, communication_step=H)
 
 
 def communication_step(args, model, internal_step: float, profile):

@@ -32,11 +32,12 @@ from .units_args import speed_text, unit_of, with_units
 
 #: Speed fields of the torque-driven JSON (converted with --units).
 DRIVE_SPEED_KEYS = ("start_speed", "final_speed", "top_speed", "captured_near", "critical", "peak_speed",
+                    "predicted_speed_error",
                     "critical_speeds", "beyond_table", "at", "held_at")
 #: Forward critical speeds the verdict looks at.
 MODES = 4
 #: The engines of a torque-driven run; the first is the default (the only one with the energy balance).
-DRIVEN_ENGINES = ("python", "fmu")
+DRIVEN_ENGINES = ("python", "fmu", "cosim")
 
 
 def check_driven_args(args) -> None:
@@ -54,16 +55,16 @@ def check_driven_args(args) -> None:
         raise UsageError(f"--excitation {args.excitation}: a torque-driven run takes an unbalance (its reaction "
                          "torque is what the drive works against)")
     if args.engine not in (None, *DRIVEN_ENGINES):
-        raise UsageError(f"--engine {args.engine}: torque-driven runs take the python or the fmu engine (the "
-                         "co-simulation of a rotor FMU with a motor FMU is not built yet)")
+        raise UsageError(f"--engine {args.engine}: torque-driven runs take the {', '.join(DRIVEN_ENGINES)} engines")
     if args.capture_band is not None and not 0 < args.capture_band < 100:
         raise UsageError(f"--capture-band must be between 0 and 100 (%), got {args.capture_band!r}")
     if args.start is not None and args.start < 0:
         raise UsageError(f"--from: the start speed must be >= 0, got {speed_text(args.start, unit_of(args))}")
 
 
-def run_driven(args, model, excitation, node: int, drive) -> int:
-    """Run ``drive`` (the file of --drive) on ``model`` and report it (module docstring)."""
+def run_driven(args, model, excitation, node: int, drive, package=None, communication_step: float | None = None) -> int:
+    """Run ``drive`` (the file of --drive) on ``model`` and report it (module docstring).  With ``package`` (a
+    system of rotorsim.cosim.driven_system) the run is that package in libcosim at ``communication_step``."""
     unit = unit_of(args)
     start_speed = args.start or 0.0
     try:
@@ -84,9 +85,10 @@ def run_driven(args, model, excitation, node: int, drive) -> int:
             raise UsageError(f"--dt: {err.detail}; --allow-coarse-step runs it anyway") from None
     out = writable_target("--out", args.out, (".csv", ".npz")) if args.out else None
     engine = args.engine = args.engine or DRIVEN_ENGINES[0]
-    if engine == "fmu" and model.bearings:
-        raise UsageError("--engine fmu: the torque-driven FMU takes a rotor without bearings; this one has "
+    if engine in ("fmu", "cosim") and model.bearings:
+        raise UsageError(f"--engine {engine}: the torque-driven FMU takes a rotor without bearings; this one has "
                          "bearings: use --engine python")
+    H = communication_step or dt
     criticals = forward_criticals(model)
     predicted = stationary(model, drive, [excitation], criticals, start_speed)
     start = time.perf_counter()
@@ -99,7 +101,7 @@ def run_driven(args, model, excitation, node: int, drive) -> int:
         label = f"{drive.name} ({drive.kind}) from {speed_text(start_speed, unit)}"
         try:
             with ProgressBar("run-up") as bar:
-                result = _run(engine, driven, bar.update)
+                result = _run(engine, driven, bar.update, package, H)
         except RunInterrupted as stop:
             kept = _save(logs, out, label, stop.result, None)
             if kept:
@@ -125,12 +127,19 @@ def run_driven(args, model, excitation, node: int, drive) -> int:
            "peak_time": t_pk, "wall_time": wall, "out": str(out) if out else None, "log": logs.written,
            "figures": [str(f) for f in logs.figures],
            "drive": drive_doc(drive, result, verdict, start_speed, criticals, predicted)}
+    if engine == "cosim":
+        doc["cosim"] = cosim_doc(drive, result, H)
     if args.json:
         print_json(with_units(doc, unit, DRIVE_SPEED_KEYS + ("peak_speed",)))
         return 0
     print(f"{model.rotor.name} ({model.scheme}, {engine}): {drive.name}, a {drive.kind} drive, J = "
           f"{result.inertia:.4g} kg m^2, unbalance {excitation.me:g} kg m at {doc['node_at']:g} m; "
           f"{doc['steps']} steps of {dt:.3g} s in {wall:.2f} s")
+    if engine == "cosim":
+        c = doc["cosim"]
+        print(f"  co-simulated with the drive's FMU in libcosim, communication step {H:.3g} s: the torque the rotor "
+              f"gets is of a speed {c['delay_steps']:g} steps old; predicted coupling error up to "
+              f"{speed_text(c['predicted_speed_error'], unit, 4)} in speed")
     for line in verdict_lines(doc["drive"], unit):
         print(f"  {line}")
     print(f"  peak |z| = {a_pk:.4g} m at spin speed {speed_text(w_pk, unit, 2)} (t = {t_pk:.3f} s)")
@@ -155,13 +164,42 @@ def forward_criticals(model) -> np.ndarray:
         return np.zeros(0)
 
 
-def _run(engine: str, driven: DrivenRequest, progress) -> DrivenResult:
-    """The run on the numpy engine or through the torque-driven FMU."""
+def _run(engine: str, driven: DrivenRequest, progress, package=None, communication_step: float = 0.0) -> DrivenResult:
+    """The run on the numpy engine, through the torque-driven FMU, or co-simulated with the drive's FMU in libcosim
+    (``package``, or one built for the run, at ``communication_step``)."""
     if engine == "python":
         return DrivenEngine().run(driven, progress)
+    if engine == "cosim":
+        return _cosim(driven, progress, package, communication_step)
     from ..fmu.master import FMUEngine
     with FMUEngine() as fmu:
         return fmu.run_driven(driven, progress)
+
+
+def _cosim(driven: DrivenRequest, progress, package, communication_step: float) -> DrivenResult:
+    import tempfile
+    from pathlib import Path
+
+    from ..cosim.driven_system import build_driven_system, run_driven_system
+
+    request = driven.request
+    duration = request.profile.duration
+    if package is not None:
+        return run_driven_system(package, duration, communication_step, progress)
+    with tempfile.TemporaryDirectory(prefix="rotorsim-drive-") as tmp:
+        ssp = build_driven_system(request.model, Path(tmp) / "driven.ssp", request.excitations, driven.drive,
+                                  float(request.profile.omega[0]), observe=request.nodes.tolist(),
+                                  internal_step=request.dt)
+        return run_driven_system(ssp, duration, communication_step, progress)
+
+
+def cosim_doc(drive, result, communication_step: float) -> dict:
+    """A co-simulated run's step and its predicted coupling error (rotorsim.cosim.driven_system.coupling_error)."""
+    from ..cosim.driven_system import SPEED_DELAY, coupling_error
+
+    error = coupling_error(drive, result.inertia, communication_step, result.run.t, result.run.speed)
+    return {"communication_step": communication_step, "delay_steps": SPEED_DELAY,
+            "predicted_speed_error": float(np.abs(error).max())}
 
 
 def energy_balance_error(result: DrivenResult) -> float | None:
@@ -210,7 +248,8 @@ def verdict_lines(doc: dict, unit: str) -> list[str]:
                          f"vibration's (at {worst}): a slow drive is held at {speed_text(p['held_at'], unit, 2)}; it "
                          f"needs {1 / p['margin']:.3g}x the torque to pass")
     error = doc["energy_balance_error"]
-    balance = "no energy balance (fmu engine)" if error is None else f"energy balance {error:.1e} of the drive's work"
+    balance = ("no energy balance (only the python engine integrates it)" if error is None
+               else f"energy balance {error:.1e} of the drive's work")
     lines.append(f"final speed {speed_text(doc['final_speed'], unit, 2)}, motor torque {doc['final_torque']:.4g} N m; "
                  f"{balance}")
     return lines

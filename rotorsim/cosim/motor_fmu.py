@@ -38,10 +38,9 @@ from __future__ import annotations
 import xml.etree.ElementTree as ET
 from pathlib import Path
 
-from scipy.interpolate import PchipInterpolator
-
 from ..clibs import MOTOR_FMU
 from ..drive.curves import DCMotor, Drive, InductionMotor, TableCurve
+from ..fmu.drive_fmu import table_pieces
 from ..fmu.export import (
     BLANK_GUID,
     _package_version,
@@ -91,8 +90,8 @@ def parameters(drive: Drive) -> dict[str, float]:
 
 
 def _table_lines(curve: TableCurve) -> str:
-    pchip = PchipInterpolator(curve.speed, curve.torque_values)
-    rows = [(x, *pchip.c[:, i]) for i, x in enumerate(pchip.x[:-1])]
+    speed, pieces = table_pieces(curve)
+    rows = [(x, *piece) for x, piece in zip(speed[:-1], pieces, strict=True)]
     rows.append((curve.speed[-1], 0.0, 0.0, 0.0, curve.torque_values[-1]))
     return f"points {len(rows)}\n" + "".join(" ".join(repr(float(v)) for v in row) + "\n" for row in rows)
 

@@ -78,6 +78,20 @@ def drive_from_dict(doc: dict, default_name: str = "drive") -> Drive:
         raise err.within("drive") from None
 
 
+def drive_to_dict(drive: Drive) -> dict:
+    """The parsed drive file of ``drive`` (the inverse of :func:`drive_from_dict`).
+
+    >>> d = Drive(DCMotor(4.5, 300.0), drag=1e-3, name="m")
+    >>> drive_from_dict(drive_to_dict(d)) == d
+    True
+    """
+    make, keys = CURVES[drive.kind]
+    curve = drive.curve
+    own = ({"speed": list(curve.speed), "torque": list(curve.torque_values)} if isinstance(curve, TableCurve)
+           else {k: getattr(curve, k) for k in keys})
+    return {"drive": {"type": drive.kind, "name": drive.name, **own, **{k: getattr(drive, k) for k in COMMON}}}
+
+
 def _number(key: str, value) -> float:
     if isinstance(value, bool) or not isinstance(value, (int, float)):
         raise DriveError(f"{key} must be a number, got {value!r}")

@@ -113,7 +113,7 @@ def _package_version() -> str:
 
 def build_fmu(model: Model, path, excitations, observe=None, internal_step: float | None = None,
               binary: bytes | None = None, ports=(), buffer: int = 0, gravity: float = 0.0,
-              drive: Drive | None = None, start_speed: float = 0.0) -> Path:
+              drive: Drive | None = None, start_speed: float = 0.0, external: bool = False) -> Path:
     """Write the FMU of ``model`` to ``path`` (atomically) and return the path.
 
     Parameters
@@ -129,6 +129,8 @@ def build_fmu(model: Model, path, excitations, observe=None, internal_step: floa
     gravity : the default of the parameter ``gravity`` (m/s^2 along -y; 0: none).
     drive : a torque-driven FMU (:mod:`rotorsim.fmu.drive_fmu`): the spin speed a state driven by ``drive``
         (its parameters' defaults; ``inertia`` the rotor's J_p plus the drive's), from ``start_speed`` (rad/s).
+    external : with ``drive``: its torque comes from the input ``torque`` alone (a drive FMU beside it,
+        :mod:`rotorsim.cosim.driven_system`), so the drive's own curve is not asked to start the rotor.
         Without one (default) the speed is an input.
     """
     path = Path(path)
@@ -143,7 +145,7 @@ def build_fmu(model: Model, path, excitations, observe=None, internal_step: floa
     if buffer * buffer_row_width(len(nodes)) > resource.MAX_BUFFER_VALUES:
         raise FMUInputError(f"buffer = {buffer} samples of {buffer_row_width(len(nodes))} values exceeds the "
                             f"{resource.MAX_BUFFER_VALUES} values an FMU's buffer may hold")
-    driving = _drive_parameters(model, excitations, ports, buffer, drive, start_speed)
+    driving = _drive_parameters(model, excitations, ports, buffer, drive, start_speed, external)
     ident = model_identifier(path)
     free = [i for i in range(model.rotor.n_nodes) if model.z_dof(i) is not None]
     table = variables(nodes, model.node_positions[nodes], _labels(model, nodes, excitations), free, driving is not None)
@@ -170,14 +172,15 @@ def build_fmu(model: Model, path, excitations, observe=None, internal_step: floa
 
 
 def _drive_parameters(model: Model, excitations, ports, buffer: int, drive: Drive | None,
-                      start_speed: float) -> drive_fmu.DriveParameters | None:
+                      start_speed: float, external: bool = False) -> drive_fmu.DriveParameters | None:
     """The drive's parameters of a torque-driven FMU (None without a drive), what it refuses refused."""
     if drive is None:
         return None
     drive_fmu.check_drivable(model, list(excitations), ports, buffer)
     if not (isinstance(start_speed, (int, float)) and start_speed >= 0 and start_speed < float("inf")):
         raise FMUInputError(f"start_speed: expected a speed >= 0 (rad/s), got {start_speed!r}")
-    drive.check_start(float(start_speed))
+    if not external:
+        drive.check_start(float(start_speed))
     return drive_fmu.DriveParameters.of(drive, polar_inertia(model.rotor) + drive.inertia, float(start_speed))
 
 

@@ -1,0 +1,173 @@
+"""A torque-driven rotor and its drive as two FMUs, co-simulated in libcosim (docs/torque-drive.md, section 8).
+
+The package of :func:`build_driven_system` holds the torque-driven rotor FMU (``rotor``: its own drive
+curve zero, ``inertia`` the rotor's and the motor's J, the spin driven by its input ``torque`` alone;
+:mod:`rotorsim.fmu.drive_fmu`) and the drive FMU (``motor``: :mod:`rotorsim.cosim.motor_fmu`), connected::
+
+    rotor.speed  ->  motor.speed
+    motor.torque ->  rotor.torque
+
+``resources/rotorsim.json`` holds the rotor (as in :mod:`rotorsim.cosim.system`) and, under
+``notes["drive"]``, the drive file and the start speed.
+
+**The coupling error.**  libcosim's fixed-step master reads the motor's torque of the speed it was given
+at t_k after the motor's step, at t_{k+1}, and the rotor holds it over [t_{k+1}, t_{k+2}]: the torque the
+rotor receives at t is T(W(t_k), t_{k+1}), of a speed on average 1.5 H old and a time 0.5 H old.  To first
+order in H the co-simulated speed then differs from the continuous one by (:func:`coupling_error`)
+
+    dW(t) = -(H / J) [ 1.5 (T(W(t), t) - T(W_0, 0)) - R(t) ],   R(t) = integral of dT/dt (at fixed W),
+
+T the drive's net torque and R the part of its change the supply ramp makes: the loop's delay
+integrated along the run.  A falling torque-speed curve (a DC motor's) makes the co-simulated rotor run
+ahead: the torque it gets belongs to a slower, stronger moment.
+"""
+from __future__ import annotations
+
+import json
+import math
+import tempfile
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from ..assembly import Model
+from ..drive.curves import Drive, TableCurve
+from ..drive.engine import DrivenResult
+from ..drive.files import drive_from_dict, drive_to_dict
+from ..errors import InputError
+from ..fmu.export import build_fmu
+from ..fmu.parameters import default_internal_step
+from ..io import rotor_to_toml
+from ..polar_inertia import polar_inertia
+from ..simulation import RunInterrupted, default_nodes, progress_stride
+from .engine import NANOSECONDS, CosimError, _Run, step_nanoseconds
+from .motor_fmu import build_motor_fmu
+from .ports import amb_supports
+from .ssp import Component, Connection, write_ssp
+from .system import META, ROTOR, read_system
+
+MOTOR = "motor"
+#: The mean delay of the speed the rotor's torque belongs to, and of the time, in communication steps.
+SPEED_DELAY, TIME_DELAY = 1.5, 0.5
+
+
+def connections() -> list[Connection]:
+    return [Connection(ROTOR, "speed", MOTOR, "speed"), Connection(MOTOR, "torque", ROTOR, "torque")]
+
+
+def build_driven_system(model: Model, path, excitations, drive: Drive, start_speed: float = 0.0, observe=None,
+                        internal_step: float | None = None, binaries: tuple[bytes | None, bytes | None] = (None, None)
+                        ) -> Path:
+    """Write the package of ``model`` driven by ``drive`` from ``start_speed`` (module docstring), atomically."""
+    if amb_supports(model):
+        raise InputError("a torque-driven system takes a rotor without magnetic bearings (the torque-driven FMU "
+                         "has no ports yet)", "drive")
+    drive.check_start(float(start_speed))
+    step = default_internal_step(model) if internal_step is None else internal_step
+    observed = sorted({int(i) for i in observe}) if observe is not None else default_nodes(model, excitations)
+    # The rotor's own curve gives nothing: its spin takes the motor FMU's torque, on the whole J.
+    external = Drive(TableCurve((0.0, 1.0), (0.0, 0.0)), inertia=drive.inertia, name="external")
+    with tempfile.TemporaryDirectory(prefix="rotorsim-ssp-") as tmp:
+        rotor = build_fmu(model, Path(tmp) / "rotor.fmu", excitations, observe=observed, internal_step=step,
+                          binary=binaries[0], drive=external, start_speed=float(start_speed), external=True)
+        motor = build_motor_fmu(Path(tmp) / "motor.fmu", drive, binary=binaries[1])
+        unbalance = list(excitations)[0]          # the torque-driven FMU carries one (checked by build_fmu)
+        notes = {"drive": drive_to_dict(drive), "start_speed": float(start_speed), "excitation": "unbalance",
+                 "amplitude": unbalance.me, "at": unbalance.at}
+        meta = {"rotor_toml": rotor_to_toml(model.rotor), "scheme": model.scheme, "observed": observed,
+                "internal_step": step, "ports": [], "notes": notes}
+        return write_ssp(path, model.rotor.name, [Component(ROTOR, rotor), Component(MOTOR, motor)], connections(),
+                         extra={META: json.dumps(meta, indent=1).encode()})
+
+
+@dataclass(frozen=True)
+class DrivenSystem:
+    """What a driven package says: its model, the drive and the start speed, the rotor's internal step."""
+
+    model: Model
+    drive: Drive
+    start_speed: float
+    observed: list[int]
+    internal_step: float
+
+    @property
+    def inertia(self) -> float:
+        return polar_inertia(self.model.rotor) + self.drive.inertia
+
+
+def read_driven_system(path) -> DrivenSystem:
+    """The drive, start speed and rotor of a package of :func:`build_driven_system` (InputError for another)."""
+    info = read_system(path)
+    if "drive" not in info.notes:
+        raise InputError(f"{path} is a rotorsim system without a drive (build_driven_system writes one)", "ssp")
+    return DrivenSystem(info.model, drive_from_dict(info.notes["drive"]), float(info.notes.get("start_speed", 0.0)),
+                        info.observed, info.internal_step)
+
+
+def run_driven_system(ssp, duration: float, communication_step: float, progress=None) -> DrivenResult:
+    """Run a driven package in libcosim for ``duration`` s, sampled at every communication point (H rounded down
+    to whole nanoseconds).  Its energy is not integrated: the result has no energy checkpoints."""
+    system = read_driven_system(ssp)
+    step_ns = step_nanoseconds(communication_step)
+    H = step_ns / NANOSECONDS
+    steps = int(math.ceil(duration / H - 1e-9))
+    run = _Run(Path(ssp), step_ns, steps)
+    motor_index = run.index[MOTOR]
+    motor_vr = {v.name.decode(): v.reference for v in run.execution.slave_variables(motor_index)}
+    rotor_names = ["speed", "angle", "unbalance_torque", "spin_acceleration"] + \
+        [f"{axis}_{node}" for node in system.observed for axis in ("x", "y")]
+    run.record(rotor_names)
+    from libcosimpy.CosimEnums import CosimVariableType
+    for name in ("motor_torque", "supply"):
+        if not run.observer.start_time_series(motor_index, motor_vr[name], CosimVariableType.REAL):
+            raise CosimError(f"{MOTOR}.{name}: libcosim cannot observe it")
+    every = progress_stride(steps)
+    done = 0
+    try:
+        for k in range(steps):
+            run.step(k * H)
+            done = k + 1
+            if progress is not None and done % every == 0:
+                progress(done, steps)
+    except KeyboardInterrupt as stop:
+        raise RunInterrupted(_result(run, system, rotor_names, motor_index, motor_vr, H, steps, done).run
+                             .truncated(done + 1)) from stop
+    return _result(run, system, rotor_names, motor_index, motor_vr, H, steps, steps)
+
+
+def _result(run, system: DrivenSystem, names, motor_index, motor_vr, H: float, steps: int, done: int) -> DrivenResult:
+    from ..simulation import RunupResult
+
+    series = {name: np.zeros(steps + 1) for name in names + ["motor_torque", "supply"]}
+    series["speed"][0] = system.start_speed
+    for name in names if done else ():
+        series[name][1:done + 1] = run.samples(name, done)
+    for name in ("motor_torque", "supply") if done else ():
+        _, _, values = run.observer.time_series_real_samples(motor_index, motor_vr[name], 1, done)
+        series[name][1:done + 1] = values
+    t = np.arange(steps + 1) * H
+    drive = system.drive
+    series["motor_torque"][0], series["supply"][0] = drive.motor_torque(system.start_speed, 0.0), drive.supply(0.0)
+    nodes = np.array(system.observed, dtype=int)
+    z = np.stack([series[f"x_{n}"] + 1j * series[f"y_{n}"] for n in nodes], axis=1)
+    model = system.model
+    result = RunupResult(model.rotor.name, model.scheme, t, series["speed"], series["angle"], nodes,
+                         model.node_positions[nodes], z, np.zeros(0), np.zeros((0, model.rotor.n_nodes)),
+                         system.internal_step)
+    empty = np.zeros(0)
+    return DrivenResult(result, series["motor_torque"], series["supply"], series["spin_acceleration"],
+                        series["unbalance_torque"], empty, empty, empty, empty, system.inertia, None)
+
+
+def coupling_error(drive: Drive, inertia: float, communication_step: float, t: np.ndarray,
+                   speed: np.ndarray) -> np.ndarray:
+    """The co-simulated speed's first-order error dW(t) along a run sampled at ``t`` with ``speed`` (module
+    docstring): the loop's delay of 1.5 H in speed and 0.5 H in time, integrated."""
+    H = communication_step
+    net = np.array([drive.net_torque(float(w), float(s))[0] for w, s in zip(speed, t, strict=True)])
+    dt = 1e-7 * max(drive.ramp, 1.0)
+    by_time = np.array([(drive.net_torque(float(w), float(s) + dt)[0] - drive.net_torque(float(w), float(s))[0]) / dt
+                        for w, s in zip(speed, t, strict=True)])
+    ramp = np.concatenate([[0.0], np.cumsum(0.5 * (by_time[1:] + by_time[:-1]) * np.diff(t))])
+    return -(H / inertia) * (SPEED_DELAY * (net - net[0]) - (SPEED_DELAY - TIME_DELAY) * ramp)

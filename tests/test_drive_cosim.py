@@ -1,0 +1,78 @@
+"""A torque-driven rotor FMU and a drive FMU co-simulated in libcosim (rotorsim.cosim.driven_system) against the
+numpy engine: they differ by the coupling error the loop's delay predicts (docs/torque-drive.md, section 8),
+to first order in the communication step; and the command line that builds and runs such a system.
+
+The reference is the numpy engine's run of the same drive (rotorsim.drive.engine, itself checked against the
+classical Jeffcott-motor equations and its energy balance in tests/test_drive.py)."""
+import json
+
+import numpy as np
+import pytest
+
+from rotorsim.assembly import assemble
+from rotorsim.cli import main
+from rotorsim.cosim.driven_system import build_driven_system, coupling_error, run_driven_system
+from rotorsim.drive.engine import DrivenEngine, DrivenRequest
+from rotorsim.drive.files import load_drive
+from rotorsim.errors import InputError
+from rotorsim.excitation import Unbalance
+from rotorsim.io import load_rotor
+
+ROTOR = "verification/cases/sommerfeld-rotor.toml"
+STRONG = "verification/cases/sommerfeld-strong.drive.toml"
+H0, START, DURATION = 4e-4, 100.0, 10.0
+
+
+@pytest.fixture(scope="module")
+def package(tmp_path_factory):
+    model = assemble(load_rotor(ROTOR))
+    path = tmp_path_factory.mktemp("drive") / "driven.ssp"
+    return model, build_driven_system(model, path, [Unbalance(0.5, 0.01)], load_drive(STRONG), START,
+                                      internal_step=H0)
+
+
+@pytest.mark.parametrize("steps", [1, 5])
+def test_cosim_differs_from_numpy_by_the_predicted_coupling_error(package, steps):
+    """Through the critical speed (100 -> 149 rad/s in 10 s): the measured speed difference, where it is largest (at
+    the end), is the first-order prediction -(H / J) 1.5 (T(W(t)) - T(W_0)) within 10 % (measured: 7.2 %), at the
+    internal step and at 5 of them (the error is first order in H)."""
+    model, ssp = package
+    H = steps * H0
+    drive = load_drive(STRONG)
+    cosim = run_driven_system(ssp, DURATION, H)
+    numpy = DrivenEngine().run(DrivenRequest.of(model, drive, [Unbalance(0.5, 0.01)], DURATION, H0, START,
+                                                sample_every=steps))
+    assert np.allclose(cosim.run.t, numpy.run.t, rtol=0, atol=1e-12)
+    assert numpy.run.speed.max() > 1.1 * 132.75                  # through the first critical
+    measured = cosim.run.speed - numpy.run.speed
+    predicted = coupling_error(drive, numpy.inertia, H, numpy.run.t, numpy.run.speed)
+    worst = int(np.argmax(np.abs(predicted)))
+    assert measured[worst] / predicted[worst] == pytest.approx(1.0, abs=0.1)
+    assert np.abs(measured).max() == pytest.approx(np.abs(predicted).max(), rel=0.1)
+    # During the passage the speed error moves the rotor along the steep resonance curve, a feedback the first-order
+    # estimate leaves out: there the two differ by up to half the estimate's largest value.
+    assert np.abs(measured - predicted).max() < 0.6 * np.abs(predicted).max()
+
+
+def test_system_with_drive_refuses_magnetic_bearings(tmp_path):
+    model = assemble(load_rotor("verification/cases/stiff-amb.toml"))
+    with pytest.raises(InputError, match="without magnetic bearings"):
+        build_driven_system(model, tmp_path / "s.ssp", [Unbalance(0.2, 1e-4)], load_drive(STRONG))
+
+
+def test_system_and_cosim_commands(tmp_path, capsys):
+    ssp = tmp_path / "driven.ssp"
+    assert main(["system", ROTOR, "--drive", STRONG, "--from", "100", "--amplitude", "0.01", "-o", str(ssp),
+                 "--internal-step", "4e-4", "--json"]) == 0
+    assert json.loads(capsys.readouterr().out)["drive_type"] == "dc"
+    assert main(["cosim", str(ssp), "--duration", "10", "--no-log", "--json"]) == 0
+    cosim = json.loads(capsys.readouterr().out)
+    assert main(["runup", ROTOR, "--drive", STRONG, "--from", "100", "--amplitude", "0.01", "--duration", "10",
+                 "--dt", "4e-4", "--no-log", "--json", "--engine", "python"]) == 0
+    python = json.loads(capsys.readouterr().out)
+    c, p = cosim["drive"], python["drive"]
+    assert cosim["engine"] == "cosim" and c["energy_balance_error"] is None
+    assert c["time_to_pass"] == pytest.approx(p["time_to_pass"], rel=1e-3)
+    assert abs(c["final_speed"] - p["final_speed"]) < 1.2 * cosim["cosim"]["predicted_speed_error"]
+    assert main(["cosim", str(ssp), "--duration", "1", "--from", "3", "--no-log"]) == 2
+    assert "is torque-driven" in capsys.readouterr().err

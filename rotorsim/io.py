@@ -45,6 +45,7 @@ KEYS = {
                 "side": False, "material": False, "shear_coefficient": False},
     "disc": {"at": True, "mass": True, "Id": True, "Ip": True},
     "support": {"at": True, "type": False, "k": False, "c": False, "kp": False, "kd": False, "ks": False,
+                "sample_period": False, "lowpass": False,
                 "speed": False, **{name: False for name in COEFFICIENTS}, **{name: False for name in JOURNAL_KEYS}},
     "damping": {"alpha": False, "beta": False},
     "beam": {"theory": False, "shear_coefficient": False, "rotary_inertia": False, "element": False},
@@ -312,6 +313,7 @@ def rotor_to_toml(rotor: Rotor) -> str:
             lines += _bearing_lines(sup.bearing)
         if sup.type == "amb":
             lines += [f"kp = {_fmt(sup.kp)}", f"kd = {_fmt(sup.kd)}", f"ks = {_fmt(sup.ks)}"]
+            lines += [f"{k} = {_fmt(getattr(sup, k))}" for k in ("sample_period", "lowpass") if getattr(sup, k)]
         lines.append("")
     lines += ["[damping]", f"alpha = {_fmt(rotor.damping.alpha)}", f"beta = {_fmt(rotor.damping.beta)}", ""]
     b = rotor.beam

@@ -384,7 +384,9 @@ class Support:
     ``kp`` (N/m), derivative gain ``kd`` (N s/m) and the actuator's negative stiffness ``ks``
     (N/m), force f = -(kp - ks) z - kd z'.  For the eigen analysis an AMB is the spring
     k = kp - ks, c = kd (:attr:`equivalent_k`, :attr:`equivalent_c`); its controller FMU is the
-    time-domain truth.
+    time-domain truth.  A *digital* AMB (``sample_period`` T > 0, s) samples z and z' every T, filters
+    its command kp z + kd z' by a first-order low-pass of cutoff ``lowpass`` (Hz, 0: none) and holds
+    it; ks z stays continuous (rotorsim.amb_sampled analyses the sampled loop).
 
     >>> Support(at=0.0, type="amb", kp=3e5, kd=200.0, ks=1e5).equivalent_k
     200000.0
@@ -401,6 +403,8 @@ class Support:
     #: For a bearing computed from a journal bearing's geometry (a rotor file's ``type = "journal"``):
     #: the :class:`rotorsim.journal.table.JournalTable` its coefficients come from; None otherwise.
     journal: JournalTable | None = field(default=None, compare=False)
+    sample_period: float = 0.0
+    lowpass: float = 0.0
 
     def __post_init__(self):
         _positive("at", self.at, allow_zero=True)
@@ -418,6 +422,21 @@ class Support:
         if self.type == "amb" and not self.kp > self.ks:
             raise RotorInputError(f"kp must be > ks = {self.ks!r} (kp - ks is the bearing's stiffness), "
                                   f"got {self.kp!r}")
+        _positive("sample_period", self.sample_period, allow_zero=True)
+        _positive("lowpass", self.lowpass, allow_zero=True)
+        if self.type != "amb" and (self.sample_period or self.lowpass):
+            raise RotorInputError(f"sample_period and lowpass apply to amb supports, not to {self.type} ones")
+        if self.lowpass and not self.sample_period:
+            raise RotorInputError(f"lowpass = {self.lowpass!r} Hz is the digital controller's filter: give its "
+                                  "sample_period too")
+        if self.lowpass and self.lowpass >= 0.5 / self.sample_period:
+            raise RotorInputError(f"lowpass = {self.lowpass!r} Hz is at or above the Nyquist frequency "
+                                  f"1/(2 sample_period) = {0.5 / self.sample_period:g} Hz")
+
+    @property
+    def digital(self) -> bool:
+        """Whether it is a digital AMB (a sample period > 0)."""
+        return self.sample_period > 0
 
     @property
     def equivalent_k(self) -> float:

@@ -66,6 +66,29 @@ def _speeds_doc(results: tuple[ModalResult, ...]) -> list[dict]:
     return [{"speed": r.speed, "stable": r.stable, "modes": [_mode_doc(m) for m in r.modes]} for r in results]
 
 
+def _sampled(model, results):
+    """With digital AMBs: the sampled system's modes at each speed (rotorsim.amb_sampled), else None."""
+    from ..amb_sampled import digital_ambs, sampled_modes
+
+    if not digital_ambs(model):
+        return None
+    return [sampled_modes(model, r.speed, len(r.modes), continuous=r.modes) for r in results]
+
+
+def _sampled_text(model, sampled, unit: str) -> None:
+    from ..amb_sampled import digital_ambs
+
+    lowpass = sorted({s.lowpass for _, s in digital_ambs(model)})
+    print(f"  with the AMBs' digital controllers (sample period {sampled[0].period:.4g} s, low-pass "
+          f"{', '.join(f'{f:g} Hz' if f else 'none' for f in lowpass)}): the sampled system")
+    for a in sampled:
+        verdict = "stable" if a.stable else "UNSTABLE"
+        print(f"  Omega = {speed_text(a.speed, unit):>14s}   {verdict} (spectral radius {a.spectral_radius:.6f})")
+        for k, m in enumerate(a.modes, 1):
+            print(f"    mode {k}  {speed_text(m.cosim_frequency, unit, 2):>16s}  zeta {m.cosim_damping_ratio:8.5f}  "
+                  f"(continuous {speed_text(m.frequency, unit, 2)}, zeta {m.damping_ratio:.5f})")
+
+
 def bearing_campbell(args, model, out) -> int:
     """``rotorsim campbell`` of a rotor on bearings: damped modes at ``--points`` speeds, marked by log decrement.
 
@@ -92,17 +115,22 @@ def run_modal(args) -> int:
     speeds = speeds_from_args(args)
     out = writable_target("--out", args.out, (".png", ".pdf", ".svg")) if args.out else None
     results = modal(model, speeds, args.modes, reduced=args.reduced)
+    sampled = _sampled(model, results)
     unit = unit_of(args)
     if out is not None:
         _draw(results, model, out, unit)
     if args.json:
         doc = {**model_doc(model), "speeds": _speeds_doc(results)}
+        if sampled is not None:
+            doc["sampled"] = [a.as_dict() for a in sampled]
         if out is not None:
             doc["figure"] = str(out)
         print_json(with_units(doc, unit, SPEED_KEYS))
         return 0
     print(f"{model.rotor.name} ({model.scheme}): damped modes")
     _text(results, unit)
+    if sampled is not None:
+        _sampled_text(model, sampled, unit)
     if out is not None:
         print(f"  Campbell diagram -> {out}")
     return 0

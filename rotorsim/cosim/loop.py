@@ -151,6 +151,43 @@ def closed_loop(model: Model, communication_step: float, internal_step: float, s
     return np.block([[step_x, step_u], [-gain[:, :2 * n], np.zeros((len(columns), len(columns)))]])
 
 
+def matched_modes(mu: np.ndarray, period: float, continuous, doubled: bool, unwrap: bool = False) -> list[LoopMode]:
+    """Each continuous mode beside the root of the sampled map (eigenvalues ``mu``, one step ``period``) that
+    answers to it, as s = ln(mu) / period.
+
+    In z alone (isotropic) a forward mode's root has Im s > 0 and a backward one's Im s < 0; in (z, conj z)
+    (``doubled``) each mode appears with its conjugate.  Each mode takes the nearest root of its own direction,
+    one each.  With ``unwrap`` a root's frequency may be read 2 pi k / period higher or lower (the alias of a
+    mode above the Nyquist frequency pi / period: the sampled map sees it folded)."""
+    live = mu[np.abs(mu) > 1e-12]          # Newmark's spurious roots and a delay's or a hold's sit at 0
+    s_all = np.log(live) / period
+    wrap = 2 * math.pi / period
+    free = np.ones(len(s_all), dtype=bool)
+    found = []
+    for mode in continuous:
+        omega = mode.frequency
+        sigma = -mode.damping_ratio * omega / math.sqrt(max(1 - mode.damping_ratio**2, 1e-300))
+        signs = (1, -1) if doubled or mode.direction == "planar" else ((1,) if mode.direction == "forward" else (-1,))
+        shifted = []
+        for sign in signs:
+            target = complex(sigma, sign * omega)
+            turns = np.round((target.imag - s_all.imag) / wrap) if unwrap else np.zeros(len(s_all))
+            shifted.append(s_all + 1j * wrap * turns)
+        distance = np.min([np.abs(c - complex(sigma, sign * omega)) for c, sign in zip(shifted, signs, strict=True)],
+                          axis=0)
+        distance[~free] = np.inf
+        i = int(np.argmin(distance))
+        free[i] = False
+        if doubled:                                     # its conjugate partner is the same mode
+            partner = np.abs(s_all - np.conj(s_all[i]))
+            partner[~free] = np.inf
+            free[int(np.argmin(partner))] = False
+        k = int(np.argmin([abs(c[i] - complex(sigma, sign * omega)) for c, sign in zip(shifted, signs, strict=True)]))
+        match = shifted[k][i]
+        found.append(LoopMode(omega, mode.damping_ratio, float(abs(match.imag)), float(-match.real / abs(match))))
+    return found
+
+
 def analyse(model: Model, communication_step: float, internal_step: float, speed: float, modes: int = 4,
             continuous=None, lead: float = 0.0) -> LoopAnalysis:
     """Stability and accuracy of the co-simulation at ``speed``: the closed-loop map's eigenvalues against the
@@ -160,27 +197,8 @@ def analyse(model: Model, communication_step: float, internal_step: float, speed
     mu = np.linalg.eigvals(closed_loop(model, H, internal_step, speed, lead)).astype(complex)
     worst = mu[np.argmax(np.abs(mu))]
     s_worst = np.log(worst) / H
-    live = mu[np.abs(mu) > 1e-12]          # Newmark's spurious roots and the delay's sit at 0
-    s_all = np.log(live) / H
-    # In z alone (isotropic) a forward mode's root has Im s > 0 and a backward one's Im s < 0; in (z, conj z)
-    # each mode appears with its conjugate.  Each mode takes the nearest root of its own direction, one each.
-    doubled = not model.is_isotropic      # as SpeedSystem.of decides (the AMBs' removal leaves the bearings)
-    free = np.ones(len(s_all), dtype=bool)
-    found = []
-    for mode in continuous if continuous is not None else modal(model, [speed], modes)[0].modes:
-        omega = mode.frequency
-        sigma = -mode.damping_ratio * omega / math.sqrt(max(1 - mode.damping_ratio**2, 1e-300))
-        signs = (1, -1) if doubled or mode.direction == "planar" else ((1,) if mode.direction == "forward" else (-1,))
-        distance = np.min([np.abs(s_all - complex(sigma, sign * omega)) for sign in signs], axis=0)
-        distance[~free] = np.inf
-        i = int(np.argmin(distance))
-        free[i] = False
-        if doubled:                                     # its conjugate partner is the same mode
-            partner = np.abs(s_all - np.conj(s_all[i]))
-            partner[~free] = np.inf
-            free[int(np.argmin(partner))] = False
-        match = s_all[i]
-        found.append(LoopMode(omega, mode.damping_ratio, float(abs(match.imag)), float(-match.real / abs(match))))
+    found = matched_modes(mu, H, continuous if continuous is not None else modal(model, [speed], modes)[0].modes,
+                          doubled=not model.is_isotropic)    # as SpeedSystem.of decides (AMBs' removal keeps bearings)
     return LoopAnalysis(float(speed), H, internal_steps(H, internal_step), float(np.abs(worst)), float(s_worst.real),
                         float(abs(s_worst.imag)), tuple(found))
 

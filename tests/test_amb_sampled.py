@@ -1,0 +1,113 @@
+"""Digital magnetic-bearing controllers in the eigen analysis (rotorsim.amb_sampled): the sampled-data map against
+a time integration written here (the rotor's ODE by scipy's DOP853 between samples, the controller's sample,
+filter and hold by hand), the continuous limit T -> 0 (first order in T), and bad input.
+
+References not produced by rotorsim's analysis: scipy's ODE integrator with the digital law applied in this file,
+and rotorsim.modal's continuous modes (the limit the sampled modes must reach)."""
+import dataclasses
+import json
+import math
+
+import numpy as np
+import pytest
+import scipy.linalg as la
+from scipy.integrate import solve_ivp
+
+from rotorsim.amb_sampled import _plant, closed_loop, digital_ambs, sampled_modes
+from rotorsim.assembly import assemble
+from rotorsim.cli import main
+from rotorsim.errors import InputError, RotorInputError
+from rotorsim.io import load_rotor
+from rotorsim.model import Support
+from rotorsim.speed_system import SpeedSystem
+
+CASE = "verification/cases/stiff-amb.toml"
+
+
+def digital(period: float, lowpass: float = 0.0, periods=None):
+    rotor = load_rotor(CASE)
+    periods = iter(periods or [])
+    supports = tuple(dataclasses.replace(s, sample_period=next(periods, period), lowpass=lowpass)
+                     if s.type == "amb" else s for s in rotor.supports)
+    return assemble(dataclasses.replace(rotor, supports=supports))
+
+
+@pytest.mark.parametrize("lowpass", [0.0, 2000.0])
+def test_map_against_a_time_integration_with_the_digital_law(lowpass):
+    """30 sample periods from an arbitrary state: the closed-loop map's powers against DOP853 on the continuous
+    rotor with the controller sampled, filtered and held here."""
+    T, speed = 5e-5, 300.0
+    model = digital(T, lowpass)
+    plant, dofs = _plant(model)
+    system = SpeedSystem.of(plant, speed)
+    m, d, k = (a.toarray() for a in (system.M, system.D, system.K))
+    n = m.shape[0]
+    ambs = digital_ambs(model)
+    rng = np.random.default_rng(1)
+    x0 = (rng.standard_normal(2 * n) + 1j * rng.standard_normal(2 * n)) * 1e-6
+    a = math.exp(-2 * math.pi * lowpass * T) if lowpass else 0.0
+
+    def command(x):
+        return np.array([s.kp * x[dof] + s.kd * x[n + dof] for dof, (_, s) in zip(dofs, ambs, strict=True)])
+
+    y = command(x0)                     # the filter starts settled at the first command
+    x = x0.copy()
+    m_inv = la.inv(m)
+
+    def rhs(_, state, force):
+        z, v = state[:n], state[n:]
+        f = np.zeros(n, dtype=complex)
+        f[dofs] -= force
+        return np.concatenate([v, m_inv @ (f - k @ z - d @ v)])
+
+    steps = 30
+    for _ in range(steps):
+        y = a * y + (1 - a) * command(x)
+        x = solve_ivp(rhs, (0.0, T), x, args=(y,), method="DOP853", rtol=1e-12, atol=1e-20).y[:, -1]
+    lifted = closed_loop(model, speed)
+    state = np.concatenate([x0, command(x0)])          # (X_0, y_{-1})
+    for _ in range(steps):
+        state = lifted @ state
+    assert np.abs(state[:2 * n] - x).max() < 1e-7 * np.abs(x).max()
+
+
+def test_continuous_limit_is_first_order_in_the_period():
+    """As T -> 0 (no filter) the sampled modes become the continuous ones; the damping ratio's error halves with T."""
+    errors = []
+    for T in (4e-6, 2e-6, 1e-6):
+        a = sampled_modes(digital(T), 400.0, 2)
+        assert a.stable
+        errors.append([m.damping_error for m in a.modes])
+        assert all(abs(m.frequency_error) < 1e-4 for m in a.modes)
+    errors = np.array(errors)
+    assert np.all(np.abs(np.log2(errors[:-1] / errors[1:]) - 1) < 0.05)
+    assert np.all(errors < 0) and np.abs(errors[-1]).max() < 5e-3     # sampling costs damping: the hold's lag
+
+
+def test_a_slow_sampler_is_unstable_and_a_low_pass_restores_it():
+    assert not sampled_modes(digital(1e-4), 500.0, 2).stable
+    assert sampled_modes(digital(1e-4, 2000.0), 500.0, 2).stable
+
+
+def test_bad_input():
+    with pytest.raises(RotorInputError, match="give its sample_period too"):
+        Support(0.0, "amb", kp=2.0, kd=1.0, lowpass=100.0)
+    with pytest.raises(RotorInputError, match="Nyquist"):
+        Support(0.0, "amb", kp=2.0, kd=1.0, sample_period=1e-3, lowpass=500.0)
+    with pytest.raises(RotorInputError, match="apply to amb supports"):
+        Support(0.0, "spring", k=1.0, sample_period=1e-3)
+    with pytest.raises(InputError, match="share one sample_period"):
+        sampled_modes(digital(1e-5, periods=[1e-5, 2e-5]), 0.0, 2)
+
+
+def test_modal_command(tmp_path, capsys):
+    text = open(CASE).read().replace('type = "amb"\n', 'type = "amb"\nsample_period = 5e-5\nlowpass = 2000.0\n')
+    path = tmp_path / "digital.toml"
+    path.write_text(text)
+    assert main(["modal", str(path), "--speed", "0", "500", "--modes", "2", "--json"]) == 0
+    doc = json.loads(capsys.readouterr().out)
+    assert [a["sample_period"] for a in doc["sampled"]] == [5e-5, 5e-5] and all(a["stable"] for a in doc["sampled"])
+    first = doc["sampled"][1]["modes"][0]
+    assert first["sampled_damping_ratio"] < first["damping_ratio"]
+    assert main(["modal", str(path), "--speed", "500", "--modes", "2"]) == 0
+    assert "the sampled system" in capsys.readouterr().out

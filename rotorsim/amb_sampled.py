@@ -36,6 +36,7 @@ from .cosim.loop import LoopMode, matched_modes
 from .cosim.ports import amb_supports
 from .errors import InputError
 from .modal import modal
+from .model import Support
 from .speed_system import SpeedSystem
 
 
@@ -60,7 +61,7 @@ class SampledAnalysis:
                           for m in self.modes]}
 
 
-def digital_ambs(model: Model) -> list[tuple[int, object]]:
+def digital_ambs(model: Model) -> list[tuple[int, Support]]:
     """(node, support) of the model's digital AMBs, left to right."""
     return [(node, s) for node, s in amb_supports(model) if s.digital]
 

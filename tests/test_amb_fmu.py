@@ -200,12 +200,19 @@ def test_distinct_fmus_get_distinct_guids(tmp_path, binary):
 
 def test_amb_fmu_declares_initial_unknowns_and_minima(tmp_path, binary):
     """FMI 2.0 section 2.2.8: the initial values of fx and fy depend on the inputs and on the parameters
-    with initial = "exact" (kp, kd, ks, lead); the parameters declare min = 0."""
-    md = read_model_description(str(build_amb_fmu(tmp_path / "amb.fmu", kp=3e6, kd=300.0, ks=1e6, binary=binary)))
+    with initial = "exact" (kp, kd, ks, lead, sample_period, lowpass); the parameters declare min = 0, and
+    sample_period and lowpass their units s and Hz (Hz = s^-1 in UnitDefinitions)."""
+    path = build_amb_fmu(tmp_path / "amb.fmu", kp=3e6, kd=300.0, ks=1e6, binary=binary)
+    md = read_model_description(str(path))
     deps = {u.variable.name: sorted(d.name for d in u.dependencies) for u in md.initialUnknowns}
-    assert deps == {"fx": ["kd", "kp", "ks", "lead", "vx", "x"], "fy": ["kd", "kp", "ks", "lead", "vy", "y"]}
-    assert {v.name: v.min for v in md.modelVariables if v.causality == "parameter"} == {"kp": "0", "kd": "0",
-                                                                                        "ks": "0", "lead": "0"}
+    params = ["kd", "kp", "ks", "lead", "lowpass", "sample_period"]
+    assert deps == {"fx": sorted(params + ["vx", "x"]), "fy": sorted(params + ["vy", "y"])}
+    assert {v.name: v.min for v in md.modelVariables if v.causality == "parameter"} == dict.fromkeys(params, "0")
+    assert {v.name: v.unit for v in md.modelVariables if v.name in ("sample_period", "lowpass")} == {
+        "sample_period": "s", "lowpass": "Hz"}
+    hz = next(u for u in md.unitDefinitions if u.name == "Hz")
+    assert (hz.baseUnit.s, hz.baseUnit.kg, hz.baseUnit.m) == (-1, 0, 0)
+    assert validate_fmu(str(path)) == []
 
 
 def test_amb_fmu_refuses_kp_not_above_ks(tmp_path, binary):

@@ -89,6 +89,35 @@ def test_a_slow_sampler_is_unstable_and_a_low_pass_restores_it():
     assert sampled_modes(digital(1e-4, 2000.0), 500.0, 2).stable
 
 
+@pytest.mark.parametrize("steps, tolerance", [(5, 0.01), (25, 0.003)])
+def test_cosimulation_follows_the_sampled_system(tmp_path, steps, tolerance):
+    """The package's digital controller FMUs (sample period 50 us, 2 kHz low-pass) in libcosim at T / steps,
+    compensated: a constant-speed run's first two modes (matrix pencil) have the sampled system's damping ratios
+    within 1 % (T / 5; measured 0.9 %) and 0.3 % (T / 25; measured 0.06 %), a fifth below the continuous
+    model's."""
+    from rotorsim.cli.excitation_args import parse_excitation
+    from rotorsim.cosim.engine import run_system
+    from rotorsim.cosim.loop import COMPENSATION
+    from rotorsim.cosim.system import build_system
+    from rotorsim.profiles import SpeedProfile
+    from tests.test_cosim_loop import pencil
+
+    T, speed = 5e-5, 300.0
+    model = digital(T, 2000.0)
+    predicted = sampled_modes(model, speed, 2)
+    ssp = build_system(model, tmp_path / "digital.ssp", [parse_excitation("unbalance", 0.2, 1e-4)],
+                       internal_step=T / 10)
+    H = T / steps
+    run = run_system(ssp, SpeedProfile.constant(speed, 0.2), H, lead=COMPENSATION * H)
+    every = int(round(2e-4 / H))
+    s = pencil(run.z[run.t >= 0.01, 0][::every], H * every, 6)
+    for mode in predicted.modes:
+        nearest = s[np.argmin(np.abs(np.abs(s.imag) - mode.cosim_frequency))]
+        assert abs(nearest.imag) == pytest.approx(mode.cosim_frequency, rel=1e-4)
+        assert -nearest.real / abs(nearest) == pytest.approx(mode.cosim_damping_ratio, rel=tolerance)
+        assert mode.cosim_damping_ratio < 0.85 * mode.damping_ratio
+
+
 def test_bad_input():
     with pytest.raises(RotorInputError, match="give its sample_period too"):
         Support(0.0, "amb", kp=2.0, kd=1.0, lowpass=100.0)

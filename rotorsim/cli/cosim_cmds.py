@@ -3,6 +3,7 @@ its magnetic-bearing controllers."""
 from __future__ import annotations
 
 import argparse
+import math
 import warnings
 
 from ..cosim.amb_fmu import build_amb_fmu
@@ -24,6 +25,10 @@ def register(sub) -> None:
     p.add_argument("--kp", type=finite_float, required=True, help="proportional gain (N/m)")
     p.add_argument("--kd", type=finite_float, required=True, help="derivative gain (N s/m)")
     p.add_argument("--ks", type=finite_float, default=0.0, help="the actuator's negative stiffness (N/m, default 0)")
+    p.add_argument("--sample-period", type=finite_float, default=0.0, metavar="T",
+                   help="a digital controller: sample, filter and hold its command every T s (default 0: continuous)")
+    p.add_argument("--lowpass", type=finite_float, default=0.0, metavar="HZ",
+                   help="the digital controller's first-order low-pass cutoff (Hz, below 1/(2T); default 0: none)")
     p.add_argument("-o", "--out", required=True, metavar="FILE.fmu", help="the FMU to write")
     p.add_argument("--json", action="store_true", help="machine-readable output on stdout")
     p.set_defaults(run=run_amb_fmu)
@@ -70,8 +75,9 @@ def register(sub) -> None:
 
 def run_amb_fmu(args) -> int:
     out = writable_target("--out", args.out, (".fmu",))
-    build_amb_fmu(out, kp=args.kp, kd=args.kd, ks=args.ks)
-    doc = {"fmu": str(out), "kp": args.kp, "kd": args.kd, "ks": args.ks, "stiffness": args.kp - args.ks}
+    build_amb_fmu(out, kp=args.kp, kd=args.kd, ks=args.ks, sample_period=args.sample_period, lowpass=args.lowpass)
+    doc = {"fmu": str(out), "kp": args.kp, "kd": args.kd, "ks": args.ks, "stiffness": args.kp - args.ks,
+           "sample_period": args.sample_period, "lowpass": args.lowpass}
     if args.json:
         print_json(doc)
     else:
@@ -93,7 +99,8 @@ def run_system_cmd(args) -> int:
     build_system(model, out, [excitation], internal_step=step,
                  notes={"excitation": args.excitation, "amplitude": args.amplitude, "at": at})
     ambs = [float(model.node_positions[n]) for n, _ in amb_supports(model)]
-    loop = _loop_at_rest(model, step) if ambs else None
+    digital = any(s.digital for _, s in amb_supports(model))
+    loop = _loop_at_rest(model, step) if ambs and not digital else None
     doc = {"rotor": model.rotor.name, "ssp": str(out), "ambs_at": ambs, "excitation": args.excitation,
            "node_at": at, "internal_step": step, "loop": loop}
     if args.json:
@@ -101,6 +108,9 @@ def run_system_cmd(args) -> int:
         return 0
     print(f"{model.rotor.name}: system written to {out} (rotor FMU with {len(ambs)} ports, "
           f"{len(ambs)} AMB controller FMUs; internal step {step:.3g} s)")
+    if digital:
+        print("  digital controllers: the co-simulation is the sampled system (`rotorsim modal` gives its modes); "
+              "`rotorsim cosim` steps it at a divisor of their sample period")
     if loop is not None:
         verdict = "stable" if loop["stable"] else (f"UNSTABLE: a mode at {loop['growth_frequency']:.6g} rad/s grows "
                                                    f"at {loop['growth_rate']:.4g} 1/s")
@@ -212,6 +222,8 @@ def communication_step(args, model, internal_step: float, profile):
     if not amb_supports(model):          # no controllers: no loop, the package's own step
         step = step_nanoseconds(internal_step if args.communication_step is None else args.communication_step) * 1e-9
         return lp.StepChoice(step, ()), ("no controllers in the package: no co-simulated loop to analyse",)
+    if any(s.digital for _, s in amb_supports(model)):
+        return _digital_step(args, model, internal_step)
     speeds, top = lp.run_speeds(profile.omega)
     search = lp.LoopSearch(model, internal_step, speeds, lead_steps=0.0 if args.no_compensation else lp.COMPENSATION)
     if args.communication_step is None:
@@ -237,6 +249,34 @@ def communication_step(args, model, internal_step: float, profile):
     return choice, (f"communication step {choice.step:.3g} s: loop {'stable' if choice.stable else 'UNSTABLE'} "
                     f"(spectral radius {choice.worst.spectral_radius:.6f}); {_worst_error(choice, top)}; "
                     f"{_compensation(choice)}",)
+
+
+#: A package with digital controllers steps at most T / DIGITAL_STEPS: its free decay's damping ratios are then
+#: within 1 % of the sampled system's (tests/test_amb_sampled.py; 0.06 % at T / 25).
+DIGITAL_STEPS = 5
+
+
+def _digital_step(args, model, internal_step: float):
+    """The communication step of a package with digital controllers: T / N, the largest such step not above the
+    rotor FMU's internal step nor T / DIGITAL_STEPS (or --communication-step, warned of when it does not divide T),
+    the controllers compensating the master's delay on the actuator's continuous ks z only."""
+    from ..amb_sampled import period_of
+    from ..cosim import loop as lp
+
+    T = period_of(model)
+    if args.communication_step is not None:
+        step = step_nanoseconds(args.communication_step) * 1e-9
+        if abs(T / step - round(T / step)) > 1e-6:
+            warnings.warn(RotorWarning(f"--communication-step {step:.4g} s does not divide the controllers' sample "
+                                       f"period {T:.4g} s: their samples fall inside steps, on held inputs",
+                                       "digital step"), stacklevel=2)
+    else:
+        step = step_nanoseconds(T / max(DIGITAL_STEPS, math.ceil(T / internal_step - 1e-9))) * 1e-9
+    lead = 0.0 if args.no_compensation else lp.COMPENSATION * step
+    return lp.StepChoice(step, (), lead), (
+        f"digital controllers sampling every {T:.4g} s: communication step {step:.3g} s = T/{round(T / step)}; "
+        "the run is the sampled system (`rotorsim modal` gives its modes) with the master's one-step delay on "
+        "the commands; the loop analysis of continuous controllers does not apply",)
 
 
 def _compensation(choice) -> str:

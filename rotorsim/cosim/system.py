@@ -71,7 +71,8 @@ def build_system(model: Model, path, excitations, observe=None, internal_step: f
         comps = [Component(ROTOR, build_fmu(free, Path(tmp) / "rotor.fmu", excitations, observe=observed,
                                             internal_step=step, binary=binaries[0], ports=nodes))]
         for k, (_, s) in enumerate(amb_supports(model)):
-            fmu = build_amb_fmu(Path(tmp) / f"{amb_name(k)}.fmu", s.kp, s.kd, s.ks, binary=binaries[1])
+            fmu = build_amb_fmu(Path(tmp) / f"{amb_name(k)}.fmu", s.kp, s.kd, s.ks, binary=binaries[1],
+                                sample_period=s.sample_period, lowpass=s.lowpass)
             comps.append(Component(amb_name(k), fmu))
         meta = {"rotor_toml": rotor_to_toml(model.rotor), "scheme": model.scheme, "observed": observed,
                 "internal_step": step, "ports": nodes, "notes": notes or {}}

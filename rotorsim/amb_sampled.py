@@ -48,6 +48,8 @@ class SampledAnalysis:
     period: float
     spectral_radius: float
     modes: tuple[LoopMode, ...]
+    growth_rate: float = 0.0            # Re s of the root of largest |mu| (1/s)
+    growth_frequency: float = 0.0       # |Im s| of it (rad/s), within the Nyquist frequency pi / T (its alias)
 
     @property
     def stable(self) -> bool:
@@ -55,7 +57,8 @@ class SampledAnalysis:
 
     def as_dict(self) -> dict:
         return {"speed": self.speed, "sample_period": self.period, "stable": self.stable,
-                "spectral_radius": self.spectral_radius,
+                "spectral_radius": self.spectral_radius, "growth_rate": self.growth_rate,
+                "growth_frequency": self.growth_frequency,
                 "modes": [{"frequency": m.frequency, "damping_ratio": m.damping_ratio,
                            "sampled_frequency": m.cosim_frequency, "sampled_damping_ratio": m.cosim_damping_ratio}
                           for m in self.modes]}
@@ -126,4 +129,6 @@ def sampled_modes(model: Model, speed: float, modes: int = 4, continuous=None) -
     mu = np.linalg.eigvals(closed_loop(model, speed)).astype(complex)
     reference = continuous if continuous is not None else modal(model, [speed], modes)[0].modes
     found = matched_modes(mu, T, reference, doubled=not model.is_isotropic, unwrap=True)
-    return SampledAnalysis(float(speed), T, float(np.abs(mu).max()), tuple(found))
+    worst = np.log(mu[np.argmax(np.abs(mu))]) / T
+    return SampledAnalysis(float(speed), T, float(np.abs(mu).max()), tuple(found), float(worst.real),
+                           float(abs(worst.imag)))

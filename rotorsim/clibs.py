@@ -58,9 +58,9 @@ ROTOR_FMU = CLibrary(
     "rotor_fmu", "fmu/c",
     ("fmi2_frame.c", "fmi2_api.c", "fmi2_states.c", "model.c", "model_variables.c", "model_step.c",
      "model_buffer.c", "model_ports.c", "model_bearings.c", "model_drive.c", "band.c", "resource.c",
-     "resource_bearings.c", "resource_drive.c"),
-    ("internal.h", "fmi2_frame.h", "model.h", "model_private.h", "band.h", "resource.h", "fmi2Functions.h",
-     "fmi2FunctionTypes.h", "fmi2TypesPlatform.h"))
+     "resource_bearings.c", "resource_drive.c", "drive_curve.c"),
+    ("internal.h", "fmi2_frame.h", "model.h", "model_private.h", "band.h", "resource.h", "drive_curve.h",
+     "fmi2Functions.h", "fmi2FunctionTypes.h", "fmi2TypesPlatform.h"))
 
 #: The magnetic-bearing controller (rotorsim.cosim.amb_fmu): the same FMI layer, its own model.
 AMB_FMU = CLibrary(
@@ -70,9 +70,10 @@ AMB_FMU = CLibrary(
 
 #: A drive (rotorsim.cosim.motor_fmu): its torque-speed curve on the same FMI layer.
 MOTOR_FMU = CLibrary(
-    "motor_fmu", "fmu/c", ("fmi2_frame.c", "fmi2_api.c", "fmi2_states.c", "motor_model.c", "text_number.c"),
-    ("internal.h", "fmi2_frame.h", "model.h", "text_number.h", "fmi2Functions.h", "fmi2FunctionTypes.h",
-     "fmi2TypesPlatform.h"))
+    "motor_fmu", "fmu/c",
+    ("fmi2_frame.c", "fmi2_api.c", "fmi2_states.c", "motor_model.c", "text_number.c", "drive_curve.c"),
+    ("internal.h", "fmi2_frame.h", "model.h", "text_number.h", "drive_curve.h", "fmi2Functions.h",
+     "fmi2FunctionTypes.h", "fmi2TypesPlatform.h"))
 
 #: The in-process eigenvalue kernel of the stacked ratio sweeps (rotorsim.kernels.symeig); -O3 vectorises
 #: its loops over interleaved matrices (gcc's -O2 leaves half of them scalar).

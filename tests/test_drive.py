@@ -223,7 +223,7 @@ def test_request_refusals():
     with pytest.raises(DriveError, match="backwards"):
         DrivenRequest.of(model, Drive(DCMotor(1.0, 500.0), load_torque=0.5, ramp=1.0, start_supply=0.1), [],
                          duration=0.1, dt=1e-4)
-    with pytest.raises(DriveError, match="inertia must be >= 0"):
+    with pytest.raises(DriveError, match="inertia must be finite and >= 0"):
         Drive(DCMotor(1.0, 500.0), inertia=-1.0)
 
 
@@ -231,7 +231,7 @@ def test_request_refusals():
     ('type = "table"\nspeed = [0, 100, 90]\ntorque = [1, 2, 3]', "speed must increase strictly, got speed[1] = 100"),
     ('type = "table"\nspeed = [10, 100]\ntorque = [1, 2]', "speed must start at 0"),
     ('type = "dc"\nstall_torque = 1\nno_load_sped = 100', "did you mean 'no_load_speed'"),
-    ('type = "dc"\nstall_torque = -1\nno_load_speed = 100', "stall_torque must be > 0, got -1"),
+    ('type = "dc"\nstall_torque = -1\nno_load_speed = 100', "stall_torque must be finite and > 0, got -1"),
     ('type = "ac"', "type must be one of"),
     ('type = "induction"\nbreakdown_torque = 5\nsynchronous_speed = 300', "missing key 'breakdown_slip'"),
 ])
@@ -278,6 +278,38 @@ def test_runup_drive_usage_errors(capsys, extra, message):
     assert main(["runup", ROTOR, "--drive", WEAK, "--duration", "1", "--no-log", *extra]) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and message in err[0]
+
+
+@pytest.mark.parametrize("drive, verdict", [
+    ('stall_torque = 4.5\nno_load_speed = 120.0', "never"),          # its own top speed is below the critical
+    ('stall_torque = 7.0\nno_load_speed = 300.0\nload_torque = 2.4', "captured"),   # a load hides no capture
+    ('stall_torque = 30.0\nno_load_speed = 155.0', "settled"),       # passes, then settles at its own top speed
+])
+def test_verdicts_of_drives_that_stop_on_their_own(tmp_path, capsys, drive, verdict):
+    """The review's cases: a drive that cannot reach the critical, one captured against a load, one that passes and
+    settles at its own top speed (no false capture at a higher critical)."""
+    path = tmp_path / "m.drive.toml"
+    path.write_text(f'[drive]\ntype = "dc"\n{drive}\ninertia = 0.2\n')
+    assert main(["runup", ROTOR, "--drive", str(path), "--duration", "40", "--amplitude", "0.01", "--dt", "4e-4",
+                 "--no-log", "--json"]) == 0
+    doc = json.loads(capsys.readouterr().out)["drive"]
+    (predicted,) = doc["quasi_static"]
+    if verdict == "never":
+        assert not doc["captured"] and not doc["crossings"] and predicted["free_speed"] < predicted["critical"]
+    elif verdict == "captured":
+        assert doc["captured"] and doc["settled_at"] is None
+        assert predicted["held_at"] == pytest.approx(doc["final_speed"], rel=2e-3)
+    else:
+        assert not doc["captured"] and doc["time_to_pass"] > 0 and predicted["passes"]
+        assert doc["settled_at"] == pytest.approx(doc["free_speed"], rel=5e-3)
+
+
+def test_runup_drive_from_above_the_critical(capsys):
+    """A run that starts above a critical speed judges no crossing of it."""
+    assert main(["runup", ROTOR, "--drive", STRONG, "--from", "150", "--duration", "2", "--amplitude", "0.01",
+                 "--dt", "4e-4", "--no-log", "--json"]) == 0
+    doc = json.loads(capsys.readouterr().out)["drive"]
+    assert doc["crossings"] == [] and doc["quasi_static"] == [] and not doc["captured"]
 
 
 def test_runup_drive_engines_on_bearings(capsys):

@@ -62,6 +62,20 @@ def test_torque_is_the_drives_curve(tmp_path, kind):
     assert worst < 1e-13
 
 
+def test_ramp_counts_from_the_experiments_start(tmp_path):
+    """An experiment starting at t = 5 s: the supply ramp starts there (as the torque-driven rotor FMU's does)."""
+    drive = DRIVES["dc"]
+    fmu, vr = _slave(build_motor_fmu(tmp_path / "dc.fmu", drive))
+    fmu.setupExperiment(startTime=5.0)
+    fmu.enterInitializationMode()
+    fmu.exitInitializationMode()
+    assert fmu.getReal([vr["supply"]])[0] == pytest.approx(drive.supply(0.0), abs=1e-15)
+    fmu.doStep(5.0, 1.0)
+    assert fmu.getReal([vr["supply"]])[0] == pytest.approx(drive.supply(1.0), abs=1e-15)
+    fmu.terminate()
+    fmu.freeInstance()
+
+
 def test_variables_per_type(tmp_path):
     for kind, own in (("dc", {"stall_torque", "no_load_speed"}), ("table", set()),
                       ("induction", {"breakdown_torque", "synchronous_speed", "breakdown_slip"})):

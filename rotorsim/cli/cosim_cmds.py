@@ -129,8 +129,12 @@ def _driven_system(args, model, excitation, node: int, step: float, out) -> int:
 
     if args.excitation != "unbalance":
         raise UsageError(f"--excitation {args.excitation}: a torque-driven system takes an unbalance")
+    from .drive_cmds import check_drive_range
+    from .units_args import unit_of
+
     drive = load_drive(args.drive)
     start = args.start or 0.0
+    check_drive_range(model, drive, start, unit_of(args), args.drive)
     try:
         build_driven_system(model, out, [excitation], drive, start, internal_step=step)
     except DriveError as err:
@@ -204,7 +208,12 @@ def _run_driven_package(args, info) -> int:
     notes = info.notes
     excitation = Unbalance(float(notes.get("at", 0.0)), float(notes.get("amplitude", DEFAULT_ME)))
     node = model.rotor.node_at(excitation.at)
-    H = step_nanoseconds(args.communication_step or system.internal_step) * 1e-9
+    if args.communication_step is not None and not 0 < args.communication_step <= args.duration:
+        raise UsageError(f"--communication-step must be > 0 and at most --duration ({args.duration:g} s), got "
+                         f"{args.communication_step!r}")
+    if args.no_compensation:
+        raise UsageError("--no-compensation: a torque-driven package has no controllers to compensate")
+    H = step_nanoseconds(system.internal_step if args.communication_step is None else args.communication_step) * 1e-9
     run_args = argparse.Namespace(**{**vars(args), "start": system.start_speed}, rotor=args.ssp, scheme=model.scheme,
                                   engine="cosim", excitation="unbalance", amplitude=excitation.me, drive=args.ssp,
                                   dt=system.internal_step, allow_coarse_step=True, capture_band=None,
@@ -256,6 +265,20 @@ def communication_step(args, model, internal_step: float, profile):
 DIGITAL_STEPS = 5
 
 
+def _divisor_step(period: float, least: int) -> float:
+    """The largest step T / N, N >= ``least``, that is a whole number of nanoseconds and divides T exactly (libcosim
+    steps in nanoseconds): a sample of the controllers then always falls on a communication point."""
+    ns = round(period * 1e9)
+    if abs(period * 1e9 - ns) > 1e-6 * max(ns, 1):
+        raise UsageError(f"the controllers' sample period {period:.6g} s is not a whole number of nanoseconds: "
+                         "libcosim's steps cannot divide it")
+    for n in range(least, 100 * least + 1):
+        if ns % n == 0:
+            return ns // n * 1e-9
+    raise UsageError(f"no step of whole nanoseconds divides the sample period {period:.6g} s into {least} or more "
+                     "parts: give --communication-step")
+
+
 def _digital_step(args, model, internal_step: float):
     """The communication step of a package with digital controllers: T / N, the largest such step not above the
     rotor FMU's internal step nor T / DIGITAL_STEPS (or --communication-step, warned of when it does not divide T),
@@ -271,7 +294,7 @@ def _digital_step(args, model, internal_step: float):
                                        f"period {T:.4g} s: their samples fall inside steps, on held inputs",
                                        "digital step"), stacklevel=2)
     else:
-        step = step_nanoseconds(T / max(DIGITAL_STEPS, math.ceil(T / internal_step - 1e-9))) * 1e-9
+        step = _divisor_step(T, max(DIGITAL_STEPS, math.ceil(T / internal_step - 1e-9)))
     lead = 0.0 if args.no_compensation else lp.COMPENSATION * step
     return lp.StepChoice(step, (), lead), (
         f"digital controllers sampling every {T:.4g} s: communication step {step:.3g} s = T/{round(T / step)}; "

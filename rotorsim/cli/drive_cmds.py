@@ -32,7 +32,7 @@ from .units_args import speed_text, unit_of, with_units
 
 #: Speed fields of the torque-driven JSON (converted with --units).
 DRIVE_SPEED_KEYS = ("start_speed", "final_speed", "top_speed", "captured_near", "critical", "peak_speed",
-                    "predicted_speed_error",
+                    "predicted_speed_error", "settled_at", "free_speed",
                     "critical_speeds", "beyond_table", "at", "held_at")
 #: Forward critical speeds the verdict looks at.
 MODES = 4
@@ -56,6 +56,9 @@ def check_driven_args(args) -> None:
                          "torque is what the drive works against)")
     if args.engine not in (None, *DRIVEN_ENGINES):
         raise UsageError(f"--engine {args.engine}: torque-driven runs take the {', '.join(DRIVEN_ENGINES)} engines")
+    if args.capture_time is not None and args.capture_time >= args.duration:
+        raise UsageError(f"--capture-time {args.capture_time:g} s must be shorter than the run (--duration "
+                         f"{args.duration:g} s): a capture is a speed held over the run's last part")
     if args.capture_band is not None and not 0 < args.capture_band < 100:
         raise UsageError(f"--capture-band must be between 0 and 100 (%), got {args.capture_band!r}")
     if args.start is not None and args.start < 0:
@@ -71,12 +74,7 @@ def run_driven(args, model, excitation, node: int, drive, package=None, communic
         drive.check_start(start_speed)
     except DriveError as err:
         raise UsageError(f"{args.drive}: drive: {err} (from {speed_text(start_speed, unit)})") from None
-    top = max(drive.curve.top_speed(), start_speed)
-    limit = speed_limit(model)
-    if top > limit:
-        raise UsageError(f"{args.drive}: the drive can reach {speed_text(top, unit)}, beyond the model's valid range "
-                         f"(up to {speed_text(limit, unit)}, a third of its highest natural frequency); refine the "
-                         "mesh")
+    top = check_drive_range(model, drive, start_speed, unit, args.drive)
     dt = args.dt if args.dt is not None else default_dt(model, top, 1.0)
     if args.dt is not None:
         try:
@@ -111,7 +109,8 @@ def run_driven(args, model, excitation, node: int, drive, package=None, communic
         run = result.run
         _save(logs, out, label, run, result)
         verdict = passages(run.t, run.speed, result.motor_torque, result.unbalance_torque, result.supply, criticals,
-                           args.capture_band / 100 if args.capture_band is not None else BAND, args.capture_time)
+                           args.capture_band / 100 if args.capture_band is not None else BAND, args.capture_time,
+                           drive.free_speed(start_speed))
         if logs.records:
             logs.record_drive(drive, result, verdict, node, drive_doc(drive, result, verdict, start_speed, criticals,
                                                                       predicted))
@@ -130,7 +129,7 @@ def run_driven(args, model, excitation, node: int, drive, package=None, communic
     if engine == "cosim":
         doc["cosim"] = cosim_doc(drive, result, H)
     if args.json:
-        print_json(with_units(doc, unit, DRIVE_SPEED_KEYS + ("peak_speed",)))
+        print_json(with_units(doc, unit, DRIVE_SPEED_KEYS))
         return 0
     print(f"{model.rotor.name} ({model.scheme}, {engine}): {drive.name}, a {drive.kind} drive, J = "
           f"{result.inertia:.4g} kg m^2, unbalance {excitation.me:g} kg m at {doc['node_at']:g} m; "
@@ -150,6 +149,18 @@ def run_driven(args, model, excitation, node: int, drive, package=None, communic
     for figure in logs.figures:
         print(f"  figure written to {figure}")
     return 0
+
+
+def check_drive_range(model, drive, start: float, unit: str, where) -> float:
+    """The drive's top speed (its curve's, or the start), refused (one line naming ``where``) beyond the model's
+    valid range."""
+    top = max(drive.curve.top_speed(), start)
+    limit = speed_limit(model)
+    if top > limit:
+        raise UsageError(f"{where}: the drive can reach {speed_text(top, unit)}, beyond the model's valid range "
+                         f"(up to {speed_text(limit, unit)}, a third of its highest natural frequency); refine the "
+                         "mesh")
+    return top
 
 
 def forward_criticals(model) -> np.ndarray:
@@ -218,6 +229,7 @@ def drive_doc(drive, result, verdict, start_speed: float, criticals, predicted) 
             "capture_time": verdict.capture_time, "vibration_share": verdict.held_share,
             "critical_speeds": [float(w) for w in criticals],
             "crossings": [c.to_dict() for c in verdict.crossings], "beyond_table": result.beyond_table,
+            "settled_at": verdict.settled_at, "free_speed": verdict.free_speed,
             "quasi_static": [p.to_dict() for p in predicted]}
 
 
@@ -233,20 +245,28 @@ def verdict_lines(doc: dict, unit: str) -> list[str]:
             lines.append(f"within {doc['band']:.0%} of the critical speed {at} at the end (entered at t = "
                          f"{c['entered']:.3f} s), not passed: run longer")
     if doc["captured"]:
-        lines.append(f"CAPTURED below the critical speed {speed_text(doc['captured_near'], unit)}: the speed held "
-                     f"steady at full supply for the last {doc['capture_time']:.3g} s while the vibration took "
-                     f"{doc['vibration_share']:.0%} of the motor's torque; a stronger drive is needed to pass it")
+        lines.append(f"CAPTURED at the critical speed {speed_text(doc['captured_near'], unit)}: the speed held "
+                     f"steady inside its band at full supply for the last {doc['capture_time']:.3g} s, although the "
+                     f"drive alone would run on; the vibration took {doc['vibration_share']:.0%} of the motor's "
+                     "torque; a stronger drive is needed to pass it")
+    elif doc["settled_at"] is not None:
+        lines.append(f"settled at {speed_text(doc['settled_at'], unit, 2)}, the drive's own top speed (its net torque "
+                     "at full supply falls to zero there), not held by a critical speed")
     elif not doc["crossings"]:
         lines.append("met no forward critical speed")
     for p in doc["quasi_static"]:
         at, worst = speed_text(p["critical"], unit), speed_text(p["at"], unit, 2)
-        if p["passes"]:
+        free = p["free_speed"]
+        if free is not None and free <= p["critical"]:
+            lines.append(f"quasi-static prediction at {at}: the drive's own top speed {speed_text(free, unit, 2)} is "
+                         "below it: it is never reached")
+        elif p["passes"]:
             lines.append(f"quasi-static prediction at {at}: the drive's net torque is at least {p['margin']:.3g}x the "
                          f"vibration's (at {worst}): a slow drive passes")
         else:
+            need = f"; it needs {1 / p['margin']:.3g}x the torque to pass" if p["margin"] > 0 else ""
             lines.append(f"quasi-static prediction at {at}: the drive's net torque falls to {p['margin']:.3g}x the "
-                         f"vibration's (at {worst}): a slow drive is held at {speed_text(p['held_at'], unit, 2)}; it "
-                         f"needs {1 / p['margin']:.3g}x the torque to pass")
+                         f"vibration's (at {worst}): a slow drive is held at {speed_text(p['held_at'], unit, 2)}{need}")
     error = doc["energy_balance_error"]
     balance = ("no energy balance (only the python engine integrates it)" if error is None
                else f"energy balance {error:.1e} of the drive's work")

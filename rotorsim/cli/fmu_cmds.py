@@ -77,7 +77,11 @@ def _drive(args, model, ports):
         raise UsageError(f"--drive: a torque-driven FMU has no {'ports' if ports else 'output buffer'} yet")
     if args.start is not None and args.start < 0:
         raise UsageError(f"--from: the start speed must be >= 0, got {args.start!r} rad/s")
+    from .drive_cmds import check_drive_range
+    from .units_args import unit_of
+
     drive = load_drive(args.drive)
+    check_drive_range(model, drive, args.start or 0.0, unit_of(args), args.drive)
     try:
         drive.check_start(args.start or 0.0)
     except DriveError as err:

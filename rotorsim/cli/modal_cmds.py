@@ -82,7 +82,8 @@ def _sampled_text(model, sampled, unit: str) -> None:
     print(f"  with the AMBs' digital controllers (sample period {sampled[0].period:.4g} s, low-pass "
           f"{', '.join(f'{f:g} Hz' if f else 'none' for f in lowpass)}): the sampled system")
     for a in sampled:
-        verdict = "stable" if a.stable else "UNSTABLE"
+        verdict = "stable" if a.stable else (f"UNSTABLE: a root at {speed_text(a.growth_frequency, unit, 1)} (within "
+                                             f"the Nyquist frequency, aliased) grows at {a.growth_rate:.4g} 1/s")
         print(f"  Omega = {speed_text(a.speed, unit):>14s}   {verdict} (spectral radius {a.spectral_radius:.6f})")
         for k, m in enumerate(a.modes, 1):
             print(f"    mode {k}  {speed_text(m.cosim_frequency, unit, 2):>16s}  zeta {m.cosim_damping_ratio:8.5f}  "

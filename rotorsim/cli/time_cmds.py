@@ -81,7 +81,8 @@ def register(sub) -> None:
     add_excitation_args(p)
     p.add_argument("--dt", type=positive_float, help="time step (s; default: omega h = 0.03 at the top speed)")
     _add_coarse_arg(p)
-    p.add_argument("--engine", choices=ENGINES, help=f"simulator (default: {ENGINES[0]}; with --drive python, or fmu)")
+    p.add_argument("--engine", choices=ENGINES,
+                   help=f"simulator (default: {ENGINES[0]}; with --drive python, or fmu, or cosim)")
     p.add_argument("--drive", metavar="DRIVE.toml",
                    help="torque-driven: the drive's torque-speed curve drives the spin for --duration T from "
                         "--from W0 (default 0); docs/torque-drive.md")

@@ -36,6 +36,7 @@ from ..drive.curves import Drive, TableCurve
 from ..drive.engine import DrivenResult
 from ..drive.files import drive_from_dict, drive_to_dict
 from ..errors import InputError
+from ..excitation import Unbalance
 from ..fmu.export import build_fmu
 from ..fmu.parameters import default_internal_step
 from ..io import rotor_to_toml
@@ -90,6 +91,7 @@ class DrivenSystem:
     start_speed: float
     observed: list[int]
     internal_step: float
+    unbalance: Unbalance
 
     @property
     def inertia(self) -> float:
@@ -101,8 +103,9 @@ def read_driven_system(path) -> DrivenSystem:
     info = read_system(path)
     if "drive" not in info.notes:
         raise InputError(f"{path} is a rotorsim system without a drive (build_driven_system writes one)", "ssp")
-    return DrivenSystem(info.model, drive_from_dict(info.notes["drive"]), float(info.notes.get("start_speed", 0.0)),
-                        info.observed, info.internal_step)
+    notes = info.notes
+    return DrivenSystem(info.model, drive_from_dict(notes["drive"]), float(notes.get("start_speed", 0.0)),
+                        info.observed, info.internal_step, Unbalance(float(notes["at"]), float(notes["amplitude"])))
 
 
 def run_driven_system(ssp, duration: float, communication_step: float, progress=None) -> DrivenResult:
@@ -149,6 +152,8 @@ def _result(run, system: DrivenSystem, names, motor_index, motor_vr, H: float, s
     t = np.arange(steps + 1) * H
     drive = system.drive
     series["motor_torque"][0], series["supply"][0] = drive.motor_torque(system.start_speed, 0.0), drive.supply(0.0)
+    start = _start(system)           # the observer's first sample is after the first step: the start, solved
+    series["spin_acceleration"][0], series["unbalance_torque"][0] = start
     nodes = np.array(system.observed, dtype=int)
     z = np.stack([series[f"x_{n}"] + 1j * series[f"y_{n}"] for n in nodes], axis=1)
     model = system.model
@@ -158,6 +163,20 @@ def _result(run, system: DrivenSystem, names, motor_index, motor_vr, H: float, s
     empty = np.zeros(0)
     return DrivenResult(result, series["motor_torque"], series["supply"], series["spin_acceleration"],
                         series["unbalance_torque"], empty, empty, empty, empty, system.inertia, None)
+
+
+def _start(system: DrivenSystem) -> tuple[float, float]:
+    """The spin acceleration and the unbalance's reaction torque at rest of the lateral motion at the start speed
+    (the equations at h = 0, as both FMU and numpy engine solve them: rotorsim.drive.stepper)."""
+    from ..drive.stepper import DrivenStepper, Unbalances
+
+    model, u = system.model, system.unbalance
+    dof = model.z_dof(model.rotor.node_at(u.at))
+    stepper = DrivenStepper(model, system.drive, system.inertia, Unbalances.of([dof], [u.me], [u.phase]),
+                            np.zeros(model.n_dof, dtype=complex), 0.0, system.internal_step)
+    zero = np.zeros(model.n_dof, dtype=complex)
+    state = stepper.start(zero, zero.copy(), system.start_speed, 0.0, 0.0)
+    return state.accel, stepper.unbalance_torque(state)
 
 
 def coupling_error(drive: Drive, inertia: float, communication_step: float, t: np.ndarray,

@@ -51,27 +51,20 @@ class DrivenBearingStepper(DrivenStepper):
         return x
 
     def _alpha_rhs(self, zs, vs, a, wp, al, h, e) -> np.ndarray:
-        """The alpha-derivative of the complex residual (as DrivenStepper.step builds it)."""
-        r1 = 0.5j * (self.gt @ (zs + h * vs)) + 0.375j * h * h * (self.gt @ a)
-        force = wp * wp - 1j * al
-        r1[self.unb.dofs] += self.unb.mc * e * (h * wp - 1j + 0.25j * h * h * force)
+        """The alpha-derivative of the complex residual (DrivenStepper's coefficients)."""
+        cz, cv, ca = self.alpha_coefficients(h)
+        r1 = cz * (self.gt @ zs) + cv * (self.gt @ vs) + ca * (self.gt @ a)
+        r1[self.unb.dofs] += self.unb.mc * e * self.unbalance_coefficients(wp, al, h)[1]
         return r1
 
     def start(self, z: np.ndarray, v: np.ndarray, speed: float, angle: float, t: float) -> SpinState:
         real = self.real
         real.blocks = self._state_blocks = self._blocks(speed)
-        e = cmath.exp(1j * angle)
-        f = self.weight.copy()
-        f[self.unb.dofs] += self.unb.mc * (speed * speed * e)
-        r1 = 0.5j * (self.gt @ z)
-        r1[self.unb.dofs] += -1j * e * self.unb.mc
+        f, r1, e, gz = self._start_columns(z, speed, angle)
         rhs = np.asfortranarray(np.column_stack([real._rhs(f, speed, 0.0, z, v, 0), r1.view(float)]))
         x = self._real_solve(real.m.copy(), rhs)
         a = np.column_stack([x[:, 0].copy().view(complex), x[:, 1].copy().view(complex)])
-        torque, _ = self.drive.net_torque(speed, t)
-        terms, _ = self._spin_terms(a, e, self.gt @ z)
-        alpha = (torque - terms[0] - self._weight_torque(e)) / (self.inertia + terms[1])
-        return SpinState(np.column_stack([z, v, a[:, 0] + alpha * a[:, 1]]), angle, speed, float(alpha))
+        return self._started(a, z, v, speed, angle, e, gz, t)
 
     def step(self, s: SpinState, t1: float, h: float) -> tuple[SpinState, float]:
         real, hh = self.real, h * h / 4
@@ -83,7 +76,7 @@ class DrivenBearingStepper(DrivenStepper):
         lost = self._power(s, self._state_blocks)
         real.blocks = self._state_blocks = kb, cb = self._blocks(wp)     # the new state's, to O(h^2)
         f = self.weight.copy()
-        f[self.unb.dofs] += self.unb.mc * ((wp * wp - 1j * al) * e)
+        f[self.unb.dofs] += self.unb.mc * (self.unbalance_coefficients(wp, al, h)[0] * e)
         ab = real._static(h) + (h / 2 * wp + h * h / 8 * al) * real.sg
         ab.ravel()[real.band_at] += (h / 2) * cb[0] + hh * kb[0]
         rhs = np.asfortranarray(np.column_stack([real._rhs(f, wp, al, zs, vs, 0),

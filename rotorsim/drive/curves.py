@@ -28,6 +28,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 from scipy.interpolate import PchipInterpolator
+from scipy.optimize import brentq
 
 from ..errors import InputError
 
@@ -38,13 +39,13 @@ class DriveError(InputError):
 
 def _positive(name: str, value: float) -> float:
     if isinstance(value, bool) or not isinstance(value, (int, float)) or not (math.isfinite(value) and value > 0):
-        raise DriveError(f"{name} must be > 0, got {value!r}")
+        raise DriveError(f"{name} must be finite and > 0, got {value!r}")
     return float(value)
 
 
 def _non_negative(name: str, value: float) -> float:
     if isinstance(value, bool) or not isinstance(value, (int, float)) or not (math.isfinite(value) and value >= 0):
-        raise DriveError(f"{name} must be >= 0, got {value!r}")
+        raise DriveError(f"{name} must be finite and >= 0, got {value!r}")
     return float(value)
 
 
@@ -124,7 +125,7 @@ class TableCurve:
             i = int(falls[0])
             raise DriveError(f"speed must increase strictly, got speed[{i}] = {w[i]:g} then speed[{i + 1}] = "
                              f"{w[i + 1]:g} rad/s")
-        if w[0] > 0:
+        if w[0] != 0:
             raise DriveError(f"speed must start at 0 (the drive starts from rest), got {w[0]:g} rad/s")
         curve = PchipInterpolator(w, t, extrapolate=False)
         object.__setattr__(self, "_curve", curve)
@@ -176,6 +177,9 @@ class Drive:
         _non_negative("start_supply", self.start_supply)
         if self.start_supply > 1:
             raise DriveError(f"start_supply must be a fraction of the full supply (0 .. 1), got {self.start_supply!r}")
+        if self.start_supply != 1.0 and self.ramp == 0:
+            raise DriveError(f"start_supply = {self.start_supply!r} is where a supply ramp starts: give its ramp (s) "
+                             "too")
 
     @property
     def kind(self) -> str:
@@ -197,11 +201,33 @@ class Drive:
         return (self.curve.torque(speed, s) - self.load_torque - self.drag * speed,
                 self.curve.slope(speed, s) - self.drag)
 
+    def free_speed(self, start: float = 0.0) -> float | None:
+        """The speed above ``start`` where the net torque at full supply falls to zero: where the bare rotor would
+        settle (rad/s); None where it stays positive up to the curve's top speed (a table whose end torque exceeds
+        the load: its held end value drives on)."""
+        top = max(self.curve.top_speed(), start)
+
+        def net(w: float) -> float:
+            return self.curve.torque(w, 1.0) - self.load_torque - self.drag * w
+
+        if net(top) > 0:
+            return None
+        grid = np.linspace(start, top, 201)
+        values = np.array([net(w) for w in grid])
+        first = int(np.flatnonzero(values <= 0)[0])
+        if first == 0:
+            return float(start)
+        return float(brentq(net, grid[first - 1], grid[first], xtol=1e-12 * max(top, 1.0)))
+
     def check_start(self, speed: float) -> None:
         """Refuse a drive that can never start: its torque at ``speed`` at full supply does not exceed the load
         (a rotor started where the motor cannot hold it would run backwards)."""
         full = self.curve.torque(speed, 1.0)
         resisting = self.load_torque + self.drag * speed
+        if full <= resisting and speed > 0:
+            raise DriveError(f"the start speed {speed:g} rad/s is at or above the drive's own top speed (its torque "
+                             f"at full supply, {full:.6g} N m, does not exceed the load, {resisting:.6g} N m): start "
+                             "lower")
         if full <= resisting:
             raise DriveError(f"the motor's torque at {speed:g} rad/s at full supply, {full:.6g} N m, does not exceed "
                              f"the load ({resisting:.6g} N m): it can never start")

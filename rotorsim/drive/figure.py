@@ -24,7 +24,7 @@ def drive_figure(panels, unit: str = SI) -> Figure:
         if verdict.crossings:
             speed_ax.legend(loc="lower right", fontsize="small")
         speed_ax.set_ylabel(axis_label("spin speed", r"$\Omega$", unit))
-        state = (f"captured below {speed_text(verdict.captured_near, unit)}" if verdict.captured else
+        state = (f"captured at {speed_text(verdict.captured_near, unit)}" if verdict.captured else
                  f"passed in {verdict.time_to_pass:.3g} s" if verdict.time_to_pass is not None else "")
         speed_ax.set_title(f"{title}\n{state}" if state else title)
         torque_ax.plot(run.t, result.motor_torque, color="tab:green", label="motor")

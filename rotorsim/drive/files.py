@@ -52,6 +52,8 @@ def drive_from_dict(doc: dict, default_name: str = "drive") -> Drive:
     if not isinstance(table, dict):
         raise DriveError("no [drive] table")
     kind = table.get("type")
+    if kind is None:
+        raise DriveError(f"missing key 'type' (one of {', '.join(repr(k) for k in CURVES)})", "drive")
     if kind not in CURVES:
         raise DriveError(f"type must be one of {', '.join(repr(k) for k in CURVES)}, got {kind!r}", "drive")
     make, keys = CURVES[kind]

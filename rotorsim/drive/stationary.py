@@ -10,7 +10,8 @@ Z the steady forward response at the unbalances' DOF (:class:`rotorsim.response.
 forced response's one "system at speed W"); for a Jeffcott rotor T_res = c W |Z|^2.  These are
 Kononenko's stationary motions: the rotor can hold any speed where the drive's net torque at full supply,
 T(W) - load - drag W, equals T_res(W).  Near each forward critical speed W_c the *margin* is the least
-ratio of the net torque to T_res over W_c (1 -+ :data:`WINDOW`): above 1 a slow drive passes W_c, below
+ratio of the net torque to T_res over W_c (1 -+ :data:`WINDOW`), up to where T_res has fallen to half its
+peak beyond it (a capture sits near the peak): above 1 a slow drive passes W_c, below
 1 it is held where the ratio first falls to 1 (captured).  For a DC motor the margin is the ratio of its
 stall torque to the least one that passes, T_s*.
 
@@ -39,20 +40,27 @@ POINTS = 2001
 class Stationary:
     """The quasi-static prediction at one forward critical speed: the least ratio of the drive's net torque to
     the resonance torque over the window (``margin``), the speed where it is least (``at``), and, when the
-    margin is below 1, the speed where a slow drive is held (``held_at``: the first where the ratio is 1)."""
+    margin is below 1, the speed where a slow drive is held (``held_at``: the first where the ratio is 1);
+    ``free_speed``: the drive's own top speed (None: unbounded)."""
 
     critical: float
     margin: float
     at: float
     held_at: float | None
+    free_speed: float | None = None
 
     @property
     def passes(self) -> bool:
         return self.margin > 1.0
 
+    @property
+    def below_free_speed(self) -> bool:
+        """Whether the drive alone would run past this critical speed (its free speed above it, or unbounded)."""
+        return self.free_speed is None or self.free_speed > self.critical
+
     def to_dict(self) -> dict:
         return {"critical": self.critical, "margin": self.margin, "at": self.at, "held_at": self.held_at,
-                "passes": self.passes}
+                "passes": self.passes, "free_speed": self.free_speed}
 
 
 def resonance_torque(model: Model, unbalances: list[Unbalance], speeds) -> np.ndarray:
@@ -69,14 +77,28 @@ def resonance_torque(model: Model, unbalances: list[Unbalance], speeds) -> np.nd
 
 def stationary(model: Model, drive: Drive, unbalances: list[Unbalance], criticals, start: float = 0.0) \
         -> list[Stationary]:
-    """The prediction at each forward critical speed above ``start`` that the drive could reach (module docstring)."""
+    """The prediction at each forward critical speed above ``start`` that the drive could approach (module
+    docstring): the window is cut at the drive's free speed (where its net torque at full supply is zero; the
+    ratio is meaningless beyond), and a critical whose window lies above it is never reached."""
     out = []
-    top = drive.curve.top_speed()
+    free = drive.free_speed(start)
+    top = drive.curve.top_speed() if free is None else free
     for wc in sorted(float(w) for w in criticals):
-        if wc * (1 - WINDOW) >= top or wc * (1 + WINDOW) <= start:
-            continue
-        lo, hi = max(start, wc * (1 - WINDOW)), min(top, wc * (1 + WINDOW))
+        if wc <= start:
+            continue                    # started above it
+        lo, hi = max(start, wc * (1 - WINDOW)), min(top * (1 - 1e-9), wc * (1 + WINDOW))
+        if hi <= lo:
+            break                       # the drive's own top speed is below this one's window: never reached
         grid = np.linspace(lo, hi, POINTS)
+        # A capture is a stationary motion near the resonance's peak: the window ends where the drag has fallen to
+        # half its peak beyond it (further on, where the drive's own torque runs out, the rotor settles at the
+        # drive's own top speed, which is no capture).
+        drag = resonance_torque(model, unbalances, grid)
+        peak = int(np.argmax(drag))
+        beyond = np.flatnonzero(drag[peak:] < 0.5 * drag[peak])
+        grid = grid[:peak + (int(beyond[0]) if len(beyond) else len(grid) - peak)]
+        if len(grid) < 3:
+            continue
         ratio = _ratio(model, drive, unbalances, grid)
         i = int(np.argmin(ratio))
         if 0 < i < len(grid) - 1:
@@ -90,7 +112,7 @@ def stationary(model: Model, drive: Drive, unbalances: list[Unbalance], critical
         if margin <= 1.0:
             below = np.flatnonzero(ratio <= 1.0)
             held = float(grid[below[0]])
-        out.append(Stationary(wc, margin, at, held))
+        out.append(Stationary(wc, margin, at, held, free))
         if margin <= 1.0:
             break                       # held below this one: the next ones are never reached
     return out

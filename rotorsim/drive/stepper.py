@@ -121,17 +121,38 @@ class DrivenStepper:
     def start(self, z: np.ndarray, v: np.ndarray, speed: float, angle: float, t: float) -> SpinState:
         """The accelerations both lines give at rest of the integrator (h = 0): exact, the system being linear
         in (a, alpha) there."""
+        f, r1, e, gz = self._start_columns(z, speed, angle)
+        a = self._solve(self.base.m.copy(), np.column_stack([self.base._rhs(f, speed, 0.0, z, v), r1]))
+        return self._started(a, z, v, speed, angle, e, gz, t)
+
+    def _start_columns(self, z: np.ndarray, speed: float, angle: float):
+        """At the start: the force f (weight and unbalances at alpha = 0), the alpha-derivative r1 of the lateral
+        residual, e = e^{j phi} and G z."""
         e = cmath.exp(1j * angle)
         gz = self.gt @ z
         f = self.weight.copy()
         f[self.unb.dofs] += self.unb.mc * (speed * speed * e)
         r1 = 0.5j * gz
         r1[self.unb.dofs] += -1j * e * self.unb.mc
-        a = self._solve(self.base.m.copy(), np.column_stack([self.base._rhs(f, speed, 0.0, z, v), r1]))
+        return f, r1, e, gz
+
+    def _started(self, a: np.ndarray, z, v, speed: float, angle: float, e: complex, gz, t: float) -> SpinState:
+        """The start's state from the lateral solutions a = [a0, a1] (columns): the spin equation, linear in alpha."""
         torque, _ = self.drive.net_torque(speed, t)
         terms, _ = self._spin_terms(a, e, gz)
         alpha = (torque - terms[0] - self._weight_torque(e)) / (self.inertia + terms[1])
         return SpinState(np.column_stack([z, v, a[:, 0] + alpha * a[:, 1]]), angle, speed, float(alpha))
+
+    @staticmethod
+    def alpha_coefficients(h: float) -> tuple[complex, complex, complex]:
+        """The alpha-derivative of the lateral residual's G terms: its coefficients of G z*, G v* and G a_k."""
+        return 0.5j, 0.5j * h, 0.375j * h * h
+
+    @staticmethod
+    def unbalance_coefficients(wp: float, al: float, h: float) -> tuple[complex, complex]:
+        """The unbalance force per me e^{j phi} at the predicted speed and acceleration, and its alpha-derivative."""
+        force = wp * wp - 1j * al
+        return force, h * wp - 1j + 0.25j * h * h * force
 
     def _solve(self, ab: np.ndarray, rhs: np.ndarray) -> np.ndarray:
         _, _, x, info = lapack.zgbsv(KD, KD, ab, rhs, overwrite_ab=1, overwrite_b=1)
@@ -152,12 +173,11 @@ class DrivenStepper:
         w = s.x @ p                                   # [z*, v*, a_k, v_k]
         y = self.gck @ w                              # [G; C; K] w
         c[0, 0], c[1, 0] = 0.5j * al, 1j * wp         # j (Omega G v* + alpha/2 G z*) - C v* - K z*
-        c[0, 1], c[1, 1], c[2, 1] = 0.5j, 0.5j * h, 0.375j * h * h
+        c[0, 1], c[1, 1], c[2, 1] = self.alpha_coefficients(h)
         blocks = y.reshape(3, n, 4).transpose(1, 0, 2).reshape(n, 12)
         rhs = self.weight2 + blocks @ c
         mu = self.unb.mc * e
-        force = wp * wp - 1j * al                     # the unbalance force per me e^{j phi}, and its alpha-derivative
-        rhs[self.unb.dofs] += np.multiply.outer(mu, (force, h * wp - 1j + 0.25j * h * h * force))
+        rhs[self.unb.dofs] += np.multiply.outer(mu, self.unbalance_coefficients(wp, al, h))
         sigma = h / 2 * wp + h * h / 8 * al
         a2 = self._solve(self.base._static(h) - (1j * sigma) * self.base.sg, rhs)
         a, alpha = self._newton(a2, e, y[:n, 0], wp, al, h, t1)
@@ -184,7 +204,7 @@ class DrivenStepper:
 
     def unbalance_torque(self, s: SpinState) -> float:
         """The unbalances' reaction torque on the spin, -sum me Im(z''_d conj u) (N m)."""
-        return -float((self.unb.mc.conj() * cmath.exp(-1j * s.angle) @ s.a[self.unb.dofs]).imag)
+        return -float((self._mcc * cmath.exp(-1j * s.angle) @ s.a[self.unb.dofs]).imag)
 
     def dissipation(self, s: SpinState) -> float:
         """The power the stationary damping takes from the lateral motion, v^H C v (W)."""

@@ -22,7 +22,7 @@ def log_drive(log: RunLog, name: str, result, verdict, text: str) -> None:
         if c.left is not None:
             log.event(f"passed the critical speed {c.critical:.2f} rad/s in {c.time_to_pass:.3g} s", time=c.left)
     if verdict.captured:
-        log.event(f"captured at the critical speed {verdict.captured_near:.2f} rad/s", level="WARN",
-                  time=float(run.t[-1]))
+        log.event(f"captured at the critical speed {verdict.captured_near:.2f} rad/s (held inside its band)",
+                  level="WARN", time=float(run.t[-1]))
     log.layout.drives.append((base, f"drive: {name}"))
     log.document("drive", "drive verdict", f"```\n{text}\n```")

@@ -31,6 +31,7 @@
 #include <stdio.h>
 #include <string.h>
 
+#include "drive_curve.h"
 #include "model_private.h"
 
 static inline cplx cmul(cplx a, cplx b) {
@@ -38,44 +39,20 @@ static inline cplx cmul(cplx a, cplx b) {
     return r;
 }
 
-/* The supply fraction s(t): start_supply rising linearly to 1 over `ramp` seconds. */
-static double supply(const RotorParams *p, double t) {
-    if (p->ramp <= 0 || t >= p->ramp) return 1.0;
-    return p->start_supply + (1.0 - p->start_supply) * (t > 0 ? t : 0.0) / p->ramp;
-}
-
-/* The table's PCHIP piece of W (clamped to the table) and its offset d: W - speed[i]. */
-static const double *table_piece(const RotorDrive *r, double W, double *d) {
-    const double lo = r->speed[0], hi = r->speed[r->n_points - 1];
-    const double x = W < lo ? lo : W > hi ? hi : W;
-    int a = 0, b = r->n_points - 1;           /* speed[a] <= x, the last piece for x = hi */
-    while (b - a > 1) {
-        const int c = (a + b) / 2;
-        if (r->speed[c] <= x) a = c; else b = c;
-    }
-    *d = x - r->speed[a];
-    return r->pieces + 4 * a;
-}
-
-/* The motor's torque at W with supply s and its slope dT/dW (rotorsim/drive/curves.py). */
-static void motor(const Model *m, double W, double s, double *T, double *dT) {
+/* The drive's curve (drive_curve.h) with the parameters' current numbers. */
+static DriveCurve curve_of(const Model *m) {
     const RotorParams *p = &m->s.p;
     const RotorDrive *r = m->d->drive;
-    if (r->curve == DRIVE_DC) {
-        *T = p->curve[0] * (s - W / p->curve[1]);
-        *dT = -p->curve[0] / p->curve[1];
-    } else if (r->curve == DRIVE_INDUCTION) {
-        const double x = s * p->curve[1] - W, xb = p->curve[2] * p->curve[1], den = x * x + xb * xb;
-        *T = 2 * p->curve[0] * x * xb / den;
-        *dT = -2 * p->curve[0] * xb * (xb * xb - x * x) / (den * den);
-    } else {
-        double d;
-        const double *c = table_piece(r, W, &d);
-        *T = s * (((c[0] * d + c[1]) * d + c[2]) * d + c[3]);
-        const int inside = W >= r->speed[0] && W <= r->speed[r->n_points - 1];
-        *dT = inside ? s * ((3 * c[0] * d + 2 * c[1]) * d + c[2]) : 0.0;
-    }
+    DriveCurve k = {r->curve, p->curve[0], p->curve[1], p->curve[2], r->n_points, r->speed, r->pieces};
+    return k;
 }
+
+static void motor(const Model *m, double W, double s, double *T, double *dT) {
+    const DriveCurve k = curve_of(m);
+    drive_curve_torque(&k, W, s, T, dT);
+}
+
+static double supply(const RotorParams *p, double t) { return drive_supply(p->ramp, p->start_supply, t); }
 
 /* The net torque on the spin at W and time t (since the start), and its slope. */
 static void net_torque(const Model *m, double W, double t, double *T, double *dT) {

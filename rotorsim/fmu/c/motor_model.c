@@ -2,10 +2,12 @@
  * torque-speed curve of rotorsim/drive/curves.py at the input speed and the FMU's time,
  *
  *   torque = motor(W, s(t)) - load_torque - drag W,   s(t) = start_supply + (1 - start_supply) t / ramp
- *                                                             (1 from t = ramp on, and without a ramp)
+ *                                                             (1 from t = ramp on, and without a ramp;
+ *                                                             t the time since the experiment's start)
  *   dc:        motor = stall_torque (s - W / no_load_speed)
  *   induction: motor = 2 Tb x xb / (x^2 + xb^2),  x = s synchronous_speed - W,  xb = breakdown_slip synchronous_speed
  *   table:     motor = s PCHIP(W), W clamped to the table (its end values held beyond it)
+ *   (drive_curve.c, shared with the torque-driven rotor FMU)
  *
  * computed from the current input whenever an output is read (direct feedthrough; modelDescription
  * declares it).  A step only advances the time.  resources/motor.txt (written by
@@ -25,6 +27,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "drive_curve.h"
 #include "model.h"
 #include "text_number.h"
 
@@ -34,13 +37,13 @@ enum { M_SPEED, M_TORQUE, M_MOTOR_TORQUE, M_SUPPLY, M_LOAD, M_DRAG, M_RAMP, M_ST
 static const char *const NAMES[M_N] = {"speed", "torque", "motor_torque", "supply", "load_torque", "drag",
                                        "ramp", "start_supply", "stall_torque", "no_load_speed",
                                        "breakdown_torque", "synchronous_speed", "breakdown_slip"};
-enum { DC, INDUCTION, TABLE };
-static const char *const TYPES[] = {"dc", "induction", "table"};
+static const char *const TYPES[] = {"", "dc", "table", "induction"};   /* by drive_curve.h's DRIVE_* code */
 #define MAX_POINTS 100000
 
 typedef struct {
     double v[M_N]; /* the input, (unused) outputs and parameters, by value reference */
     double time;
+    double start;  /* the experiment's start time: the supply ramp counts from it (as the rotor FMU's) */
 } MotorState;
 
 struct Model {
@@ -48,15 +51,15 @@ struct Model {
     int type;
     double defaults[M_N];
     int points;
-    double *pieces; /* points x 5: x, c0 .. c3 */
+    double *speed, *pieces; /* the table's speeds (points) and PCHIP pieces (4 per interval; drive_curve.h) */
     MotorState s;
 };
 
 /* Whether value reference vr is a parameter of this drive's type. */
 static int is_parameter(const Model *m, unsigned vr) {
     if (vr >= M_LOAD && vr <= M_START) return 1;
-    if (m->type == DC) return vr == M_STALL || vr == M_NO_LOAD;
-    if (m->type == INDUCTION) return vr == M_BREAKDOWN || vr == M_SYNCHRONOUS || vr == M_SLIP;
+    if (m->type == DRIVE_DC) return vr == M_STALL || vr == M_NO_LOAD;
+    if (m->type == DRIVE_INDUCTION) return vr == M_BREAKDOWN || vr == M_SYNCHRONOUS || vr == M_SLIP;
     return 0;
 }
 
@@ -77,7 +80,7 @@ static int check_parameters(const Model *m, const double *v, char *msg, size_t l
         snprintf(msg, len, "Expected start_supply <= 1 (a fraction of the full supply) but was %g", v[M_START]);
         return -1;
     }
-    if (m->type == INDUCTION && !(v[M_SLIP] < 1)) {
+    if (m->type == DRIVE_INDUCTION && !(v[M_SLIP] < 1)) {
         snprintf(msg, len, "Expected breakdown_slip < 1 but was %g", v[M_SLIP]);
         return -1;
     }
@@ -90,17 +93,22 @@ static int read_pieces(FILE *f, Model *m, const char *path, char *msg, size_t le
                  MAX_POINTS);
         return -1;
     }
-    m->pieces = calloc((size_t)m->points * 5, sizeof(double));
-    if (!m->pieces) { snprintf(msg, len, "out of memory"); return -1; }
-    for (int i = 0; i < 5 * m->points; i++) {
-        char token[64];
-        if (fscanf(f, " %63s", token) != 1 || read_number(token, &m->pieces[i])) {
-            snprintf(msg, len, "resource file '%s': table point %d: expected 5 numbers", path, i / 5 + 1);
-            return -1;
+    m->speed = calloc((size_t)m->points, sizeof(double));
+    m->pieces = calloc((size_t)(m->points - 1) * 4, sizeof(double));
+    if (!m->speed || !m->pieces) { snprintf(msg, len, "out of memory"); return -1; }
+    for (int i = 0; i < m->points; i++)
+        for (int k = 0; k < 5; k++) {   /* "x c0 c1 c2 c3"; the last line's pieces (the end value) are not kept */
+            char token[64];
+            double value;
+            if (fscanf(f, " %63s", token) != 1 || read_number(token, &value)) {
+                snprintf(msg, len, "resource file '%s': table point %d: expected 5 numbers", path, i + 1);
+                return -1;
+            }
+            if (k == 0) m->speed[i] = value;
+            else if (i < m->points - 1) m->pieces[4 * i + k - 1] = value;
         }
-    }
     for (int i = 1; i < m->points; i++)
-        if (!(m->pieces[5 * i] > m->pieces[5 * (i - 1)])) {
+        if (!(m->speed[i] > m->speed[i - 1])) {
             snprintf(msg, len, "resource file '%s': table speeds must increase (point %d)", path, i + 1);
             return -1;
         }
@@ -118,7 +126,7 @@ static int read_resource(const char *path, Model *m, char *msg, size_t len) {
         return -1;
     }
     m->type = -1;
-    for (int k = 0; k < 3; k++)
+    for (int k = DRIVE_DC; k <= DRIVE_INDUCTION; k++)
         if (strcmp(type, TYPES[k]) == 0) m->type = k;
     if (m->type < 0) {
         snprintf(msg, len, "resource file '%s': unknown drive type '%s' (dc, induction or table)", path, type);
@@ -134,7 +142,7 @@ static int read_resource(const char *path, Model *m, char *msg, size_t len) {
             status = -1;
         }
     }
-    if (!status && m->type == TABLE) status = read_pieces(f, m, path, msg, len);
+    if (!status && m->type == DRIVE_TABLE) status = read_pieces(f, m, path, msg, len);
     fclose(f);
     if (status) return -1;
     char why[200];
@@ -151,14 +159,14 @@ int model_new(const char *resource_dir, Model **out, char *msg, size_t len) {
     snprintf(path, sizeof path, "%s/%s", resource_dir, MOTOR_RESOURCE_FILE);
     Model *m = calloc(1, sizeof *m);
     if (!m) { snprintf(msg, len, "out of memory"); return -1; }
-    if (read_resource(path, m, msg, len)) { free(m->pieces); free(m); return -1; }
+    if (read_resource(path, m, msg, len)) { model_free(m); return -1; }
     model_reset(m);
     *out = m;
     return 0;
 }
 
 void model_free(Model *m) {
-    if (m) free(m->pieces);
+    if (m) { free(m->speed); free(m->pieces); }
     free(m);
 }
 
@@ -170,33 +178,19 @@ void model_reset(Model *m) {
     m->s.v[M_SPEED] = 0;
 }
 
-static double supply(const double *v, double t) {
-    if (v[M_RAMP] <= 0 || t >= v[M_RAMP]) return 1.0;
-    return v[M_START] + (1.0 - v[M_START]) * (t > 0 ? t : 0.0) / v[M_RAMP];
-}
-
-static double table(const Model *m, double w) {
-    const double *p = m->pieces;
-    const int n = m->points;
-    if (w >= p[5 * (n - 1)]) return p[5 * (n - 1) + 4];
-    if (w < p[0]) w = p[0];
-    int lo = 0, hi = n - 1; /* p[5 lo] <= w < p[5 hi] */
-    while (hi - lo > 1) {
-        const int mid = (lo + hi) / 2;
-        if (p[5 * mid] <= w) lo = mid; else hi = mid;
-    }
-    const double *c = p + 5 * lo, dx = w - c[0];
-    return ((c[1] * dx + c[2]) * dx + c[3]) * dx + c[4];
+static double supply(const Model *m) {
+    const double *v = m->s.v;
+    return drive_supply(v[M_RAMP], v[M_START], m->s.time - m->s.start);
 }
 
 static double motor(const Model *m) {
-    const double *v = m->s.v, w = v[M_SPEED], s = supply(v, m->s.time);
-    if (m->type == DC) return v[M_STALL] * (s - w / v[M_NO_LOAD]);
-    if (m->type == INDUCTION) {
-        const double x = s * v[M_SYNCHRONOUS] - w, xb = v[M_SLIP] * v[M_SYNCHRONOUS];
-        return 2 * v[M_BREAKDOWN] * x * xb / (x * x + xb * xb);
-    }
-    return s * table(m, w);
+    const double *v = m->s.v;
+    const DriveCurve k = {m->type, m->type == DRIVE_DC ? v[M_STALL] : v[M_BREAKDOWN],
+                          m->type == DRIVE_DC ? v[M_NO_LOAD] : v[M_SYNCHRONOUS], v[M_SLIP], m->points, m->speed,
+                          m->pieces};
+    double T, dT;
+    drive_curve_torque(&k, v[M_SPEED], supply(m), &T, &dT);
+    return T;
 }
 
 int model_get_real(const Model *m, unsigned vr, double *value, char *msg, size_t len) {
@@ -208,7 +202,7 @@ int model_get_real(const Model *m, unsigned vr, double *value, char *msg, size_t
     switch (vr) {
     case M_TORQUE: *value = motor(m) - v[M_LOAD] - v[M_DRAG] * v[M_SPEED]; break;
     case M_MOTOR_TORQUE: *value = motor(m); break;
-    case M_SUPPLY: *value = supply(v, m->s.time); break;
+    case M_SUPPLY: *value = supply(m); break;
     default: *value = v[vr];
     }
     return 0;
@@ -259,7 +253,8 @@ int model_check_input_derivative(const Model *m, unsigned vr, int order, double 
 void model_set_input_derivative(Model *m, unsigned vr, double value) { (void)m; (void)vr; (void)value; }
 
 double model_time(const Model *m) { return m->s.time; }
-void model_set_time(Model *m, double t) { m->s.time = t; }
+/* Called by fmi2SetupExperiment only: the start time, from which the ramp counts. */
+void model_set_time(Model *m, double t) { m->s.time = m->s.start = t; }
 
 int model_do_step(Model *m, double tc, double H, char *msg, size_t len) {
     (void)msg; (void)len;
@@ -275,7 +270,7 @@ int model_state_check(const Model *m, const void *blob, char *msg, size_t len) {
     memcpy(&s, blob, sizeof s);
     for (int i = 0; i < M_N; i++)
         if (!isfinite(s.v[i])) { snprintf(msg, len, "the state holds a non-finite %s", NAMES[i]); return -1; }
-    if (!isfinite(s.time)) { snprintf(msg, len, "the state holds a non-finite time"); return -1; }
+    if (!isfinite(s.time) || !isfinite(s.start)) { snprintf(msg, len, "the state holds a non-finite time"); return -1; }
     return check_parameters(m, s.v, msg, len);
 }
 

@@ -6,6 +6,7 @@
 #ifndef ROTORSIM_RESOURCE_H
 #define ROTORSIM_RESOURCE_H
 
+#include "drive_curve.h"
 #include "internal.h"
 
 #include <stddef.h>
@@ -47,7 +48,6 @@ typedef struct {
  * pieces[4 i + c] on [speed[i], speed[i + 1]]: c0 d^3 + c1 d^2 + c2 d + c3, d = W - speed[i]. */
 #define DRIVE_RESOURCE_FILE "drive.bin"
 #define DRIVE_RESOURCE_VERSION 1u
-enum { DRIVE_DC = 1, DRIVE_TABLE = 2, DRIVE_INDUCTION = 3 };
 typedef struct {
     int curve, n_points;                         /* n_points: a table's (0 for the other curves) */
     double *speed, *pieces;

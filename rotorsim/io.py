@@ -53,7 +53,7 @@ KEYS = {
 INTEGER_KEYS = {"elements"}
 #: Keys whose value may be a number or an array of numbers (a bearing's speed table, a taper's two ends).
 LIST_KEYS = {"speed", *COEFFICIENTS, "diameter", "inner_diameter", "side", "speeds"}
-STRING_KEYS = {"type", "name", "theory", "element", "model", "cavitation"}
+STRING_KEYS = {"type", "name", "theory", "element", "model", "cavitation", "lubricant"}
 #: Keys whose value is an array of integers (a journal bearing's grid).
 INTEGER_LIST_KEYS = {"grid"}
 BOOLEAN_KEYS = {"rotary_inertia"}
@@ -136,10 +136,10 @@ def _journal(**values: Any) -> JournalBearing:
     other = [k for k in values if k not in JOURNAL_KEYS]
     if other:
         raise RotorInputError(f"{', '.join(other)}: not a journal bearing key (valid: {', '.join(JOURNAL_KEYS)})")
-    for key in ("length", "diameter", "clearance", "viscosity"):
+    for key in ("length", "diameter", "clearance"):
         if key not in values:
             raise RotorInputError(f"missing key '{key}' (a journal bearing needs length, diameter, clearance and "
-                                  "viscosity)")
+                                  "viscosity or a lubricant grade)")
     if "speeds" in values and not (isinstance(values["speeds"], list) and values["speeds"]):
         raise RotorInputError(f"speeds must be a non-empty array of spin speeds (rad/s), got {values['speeds']!r}")
     return JournalBearing(**values)
@@ -302,7 +302,7 @@ def rotor_to_toml(rotor: Rotor) -> str:
             spec = sup.journal.bearing
             lines += ["[[support]]", f"at = {_fmt(sup.at)}", 'type = "journal"']
             lines += [f"{key} = {_fmt(value)}" for key, value in spec.as_dict().items()
-                      if value is not None and key not in ("speeds", "grid")]
+                      if value is not None and key not in ("speeds", "grid", "lubricant", "temperature")]
             lines += [f"grid = [{spec.grid[0]}, {spec.grid[1]}]",
                       f"speeds = {_fmt(tuple(float(v) for v in sup.journal.speeds))}", ""]
             continue

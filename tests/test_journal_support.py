@@ -189,7 +189,8 @@ def _error(tmp_path, capsys, doc) -> str:
     ({"length": 0.0}, "support 1: length must be a finite number > 0, got 0.0"),
     ({"model": "long"}, "support 1: model must be one of finite, short, got 'long'"),
     ({"kxx": 1e6}, "support 1: kxx: not a journal bearing key (valid: length, diameter, clearance, viscosity, "
-                   "load, load_angle, model, cavitation, grid, speeds)"),
+                   "load, load_angle, model, cavitation, grid, speeds, lubricant, temperature, viscosity_100, "
+                   "density)"),
     ({"speeds": [1000.0, 500.0]}, "support 1: speeds must be strictly ascending, got 500.0 after 1000.0"),
     ({"speeds": [0.01, 500.0]}, "support 1: journal bearing: at 0.01 rad/s the film cannot carry the "),
     ({"grid": [60]}, "support 1: grid must be [circumferential, axial] integers >= 4, got [60]"),

@@ -93,9 +93,9 @@ def tabulate(bearing: JournalBearing, speeds, load: float, film=None, lift_off: 
     c = np.array([eq.state.damping for eq, _ in rows]) * scale_c
     coefficients = {"kxx": k[:, 0, 0], "kxy": k[:, 0, 1], "kyx": k[:, 1, 0], "kyy": k[:, 1, 1],
                     "cxx": c[:, 0, 0], "cxy": c[:, 0, 1], "cyx": c[:, 1, 0], "cyy": c[:, 1, 1]}
-    torque = np.array([eq.state.friction for eq, _ in rows]) * bearing.viscosity * speeds * bearing.radius**3 \
+    torque = np.array([eq.state.friction for eq, _ in rows]) * bearing.mu * speeds * bearing.radius**3 \
         * bearing.length / bearing.clearance
-    p_scale = bearing.viscosity * speeds * (bearing.radius / bearing.clearance) ** 2
+    p_scale = bearing.mu * speeds * (bearing.radius / bearing.clearance) ** 2
     return JournalTable(
         bearing, float(load), float(lowest), speeds,
         sommerfeld=np.array([1 / (np.pi * load / (speed * bearing.force_scale)) for _, speed in rows]),

@@ -111,7 +111,7 @@ def test_angle_is_exact_and_the_loop_delay_is_two_steps(tmp_path, binaries):
     """Over a ramp the recorded spin angle equals the profile's exact integral (the midpoint speed
     per step, docs/cosim.md section 4) to 1e-9 rad; and the force the rotor holds over step k is the
     PD law of its motion two communication points earlier (libcosim's transfers: tau = 2H)."""
-    from rotorsim.cosim.engine import _Run
+    from rotorsim.cosim.engine import CosimRun
 
     model = assemble(load_rotor(CASE))
     H = 1e-5
@@ -119,7 +119,7 @@ def test_angle_is_exact_and_the_loop_delay_is_two_steps(tmp_path, binaries):
     profile = SpeedProfile.ramp(100.0, 300.0, duration=200 * H)
     result = run_system(ssp, profile, H)
     assert np.abs(result.angle - profile.angle(result.t)).max() < 1e-9
-    run = _Run(ssp, 10_000, 200)
+    run = CosimRun(ssp, 10_000, 200)
     run.record(["port1_x", "port1_vx", "port1_fx"])
     for k in range(200):
         run.set_speed(float(profile.speed((k + 0.5) * H)))

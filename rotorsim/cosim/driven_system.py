@@ -42,7 +42,7 @@ from ..fmu.parameters import default_internal_step
 from ..io import rotor_to_toml
 from ..polar_inertia import polar_inertia
 from ..simulation import RunInterrupted, default_nodes, progress_stride
-from .engine import NANOSECONDS, CosimError, _Run, step_nanoseconds
+from .engine import NANOSECONDS, CosimError, CosimRun, step_nanoseconds
 from .motor_fmu import build_motor_fmu
 from .ports import amb_supports
 from .ssp import Component, Connection, write_ssp
@@ -115,7 +115,7 @@ def run_driven_system(ssp, duration: float, communication_step: float, progress=
     step_ns = step_nanoseconds(communication_step)
     H = step_ns / NANOSECONDS
     steps = int(math.ceil(duration / H - 1e-9))
-    run = _Run(Path(ssp), step_ns, steps)
+    run = CosimRun(Path(ssp), step_ns, steps)
     motor_index = run.index[MOTOR]
     motor_vr = {v.name.decode(): v.reference for v in run.execution.slave_variables(motor_index)}
     rotor_names = ["speed", "angle", "unbalance_torque", "spin_acceleration"] + \

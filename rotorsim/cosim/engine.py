@@ -54,7 +54,7 @@ def step_nanoseconds(communication_step: float) -> int:
     return int(math.floor(communication_step * NANOSECONDS * (1 + 1e-12)))
 
 
-class _Run:
+class CosimRun:
     """One libcosim execution of a package: slave indices, value references, manipulator, observer."""
 
     def __init__(self, ssp: Path, step_ns: int, steps: int):
@@ -133,7 +133,7 @@ def run_system(ssp, profile: SpeedProfile, communication_step: float, progress=N
     step_ns = step_nanoseconds(communication_step)
     H = step_ns / NANOSECONDS
     steps = int(math.ceil(profile.duration / H - 1e-9))
-    run = _Run(Path(ssp), step_ns, steps)
+    run = CosimRun(Path(ssp), step_ns, steps)
     if lead:
         run.set_lead(lead)
     model = info.model

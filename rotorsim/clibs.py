@@ -64,14 +64,16 @@ ROTOR_FMU = CLibrary(
 
 #: The magnetic-bearing controller (rotorsim.cosim.amb_fmu): the same FMI layer, its own model.
 AMB_FMU = CLibrary(
-    "amb_fmu", "fmu/c", ("fmi2_frame.c", "fmi2_api.c", "fmi2_states.c", "amb_model.c", "text_number.c"),
+    "amb_fmu", "fmu/c",
+    ("fmi2_frame.c", "fmi2_api.c", "fmi2_states.c", "amb_model.c", "model_real_only.c", "text_number.c"),
     ("internal.h", "fmi2_frame.h", "model.h", "text_number.h", "fmi2Functions.h", "fmi2FunctionTypes.h",
      "fmi2TypesPlatform.h"))
 
 #: A drive (rotorsim.cosim.motor_fmu): its torque-speed curve on the same FMI layer.
 MOTOR_FMU = CLibrary(
     "motor_fmu", "fmu/c",
-    ("fmi2_frame.c", "fmi2_api.c", "fmi2_states.c", "motor_model.c", "text_number.c", "drive_curve.c"),
+    ("fmi2_frame.c", "fmi2_api.c", "fmi2_states.c", "motor_model.c", "model_real_only.c", "text_number.c",
+     "drive_curve.c"),
     ("internal.h", "fmi2_frame.h", "model.h", "text_number.h", "drive_curve.h", "fmi2Functions.h",
      "fmi2FunctionTypes.h", "fmi2TypesPlatform.h"))
 

@@ -230,27 +230,7 @@ void model_set_real(Model *m, unsigned vr, double value) { m->s.v[vr] = value; }
 
 int model_check_parameters(const Model *m, char *msg, size_t len) { return check_parameters(m, m->s.v, msg, len); }
 
-int model_get_integer(const Model *m, unsigned vr, int *value, char *msg, size_t len) {
-    (void)m; (void)value;
-    snprintf(msg, len, "unknown Integer value reference %u (this FMU has no Integer variables)", vr);
-    return -1;
-}
-
-int model_check_integer(const Model *m, unsigned vr, int value, int parameters_settable, char *msg, size_t len) {
-    (void)parameters_settable;
-    return model_get_integer(m, vr, &value, msg, len);
-}
-
-void model_set_integer(Model *m, unsigned vr, int value) { (void)m; (void)vr; (void)value; }
-
-int model_check_input_derivative(const Model *m, unsigned vr, int order, double value, char *msg, size_t len) {
-    (void)m; (void)order; (void)value;
-    snprintf(msg, len, "value reference %u: this drive has no use for input derivatives "
-             "(canInterpolateInputs = false)", vr);
-    return -1;
-}
-
-void model_set_input_derivative(Model *m, unsigned vr, double value) { (void)m; (void)vr; (void)value; }
+/* Integers and input derivatives: model_real_only.c. */
 
 double model_time(const Model *m) { return m->s.time; }
 /* Called by fmi2SetupExperiment only: the start time, from which the ramp counts. */

@@ -73,7 +73,7 @@ from ..fmu.export import (
     library,
     model_identifier,
 )
-from ..fmu.model_description import document, header
+from ..fmu.model_description import document, header, real_variable
 from ..model import Support
 
 SOURCES = AMB_FMU.sources
@@ -159,14 +159,7 @@ def _model_description(guid: str, identifier: str, gains: dict[str, float]) -> b
                   version=_package_version(), units=UNITS, interpolates=False)
     mv = ET.SubElement(root, "ModelVariables")
     for name, vr, causality, unit, text in VARIABLES:
-        attrs = {"name": name, "valueReference": str(vr), "description": text, "causality": causality,
-                 "variability": "fixed" if causality == "parameter" else "continuous"}
-        if causality == "parameter":
-            attrs["initial"] = "exact"
-        body = {"unit": unit} | ({"min": "0"} if causality == "parameter" else {})
-        if causality != "output":
-            body["start"] = repr(gains.get(name, 0.0))
-        ET.SubElement(ET.SubElement(mv, "ScalarVariable", attrs), "Real", body)
+        real_variable(mv, name, vr, causality, unit, text, gains.get(name, 0.0), minimum="0")
     structure = ET.SubElement(root, "ModelStructure")
     index = {name: str(i) for i, (name, *_) in enumerate(VARIABLES, 1)}
     for tag, dependencies in (("Outputs", DEPENDENCIES), ("InitialUnknowns", INITIAL_DEPENDENCIES)):

@@ -50,7 +50,7 @@ from ..fmu.export import (
     library,
     model_identifier,
 )
-from ..fmu.model_description import document, header
+from ..fmu.model_description import document, header, real_variable
 
 SOURCES = MOTOR_FMU.sources
 
@@ -121,14 +121,7 @@ def _model_description(guid: str, identifier: str, drive: Drive, values: dict[st
     mv = ET.SubElement(root, "ModelVariables")
     listed = [v for v in VARIABLES if v[2] != "parameter" or v[0] in values]
     for name, vr, causality, unit, text in listed:
-        attrs = {"name": name, "valueReference": str(vr), "description": text, "causality": causality,
-                 "variability": "fixed" if causality == "parameter" else "continuous"}
-        if causality == "parameter":
-            attrs["initial"] = "exact"
-        body = {} if unit == "1" else {"unit": unit}
-        if causality != "output":
-            body["start"] = repr(values.get(name, 0.0))
-        ET.SubElement(ET.SubElement(mv, "ScalarVariable", attrs), "Real", body)
+        real_variable(mv, name, vr, causality, unit, text, values.get(name, 0.0))
     structure = ET.SubElement(root, "ModelStructure")
     index = {name: str(i) for i, (name, *_) in enumerate(listed, 1)}
     params = " ".join(index[name] for name in values)

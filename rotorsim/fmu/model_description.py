@@ -78,6 +78,23 @@ def document(root: ET.Element) -> bytes:
     return b'<?xml version="1.0" encoding="UTF-8"?>\n' + ET.tostring(root, encoding="utf-8") + b"\n"
 
 
+def real_variable(parent: ET.Element, name: str, vr: int, causality: str, unit: str, description: str,
+                  start: float | None = None, minimum: str | None = None) -> None:
+    """One Real ScalarVariable of a small FMU (the AMB controller's, the drive's): a parameter fixed with
+    initial = "exact", the rest continuous; ``unit`` "1" (dimensionless) left out; ``start`` for an input or a
+    parameter, written as repr; ``minimum`` a parameter's min."""
+    attrs = {"name": name, "valueReference": str(vr), "description": description, "causality": causality,
+             "variability": "fixed" if causality == "parameter" else "continuous"}
+    if causality == "parameter":
+        attrs["initial"] = "exact"
+    body = {} if unit == "1" else {"unit": unit}
+    if causality == "parameter" and minimum is not None:
+        body["min"] = minimum
+    if causality != "output":
+        body["start"] = repr(start if start is not None else 0.0)
+    ET.SubElement(ET.SubElement(parent, "ScalarVariable", attrs), "Real", body)
+
+
 def _variables(parent: ET.Element, variables: list[Variable], params: FMUParameters) -> None:
     values = params.as_dict()
     for var in variables:

@@ -164,7 +164,7 @@ class NumpyEngine:
         dofs, forces = _force_table(request, speed, accel, angle)
         renew = _slope_changes(request, points, slopes, piece)
         sample_at = {int(k): n for n, k in enumerate(np.searchsorted(t, samples))}
-        recorder = _Recorder(request, len(samples))
+        recorder = Recorder(request, len(samples))
         stepper = BearingStepper(model, speed) if model.bearings else Stepper(model, request.dt)
         z = np.zeros(model.n_dof, dtype=complex)
         v = np.zeros_like(z)
@@ -220,8 +220,9 @@ def _slope_changes(request: RunRequest, points, slopes, piece) -> dict[int, tupl
     return renew
 
 
-class _Recorder:
-    """The samples of the observed nodes and the whole-shaft snapshots of one run."""
+class Recorder:
+    """The samples of the observed nodes and the whole-shaft snapshots of one run (also of a torque-driven one,
+    :mod:`rotorsim.drive.engine`)."""
 
     def __init__(self, request: RunRequest, n_samples: int):
         model = request.model
@@ -242,11 +243,13 @@ class _Recorder:
             self.shapes.append(self.request.model.expand(z)[0])
         self.count = n + 1     # last: an interrupted record keeps the samples before it
 
-    def result(self, samples: np.ndarray) -> RunupResult:
+    def result(self, samples: np.ndarray, speed=None, angle=None) -> RunupResult:
+        """The run at ``samples``; its speed and angle the profile's, or those given (a torque-driven run's)."""
         profile = self.request.profile
         shapes_n = self.shapes_n[:len(self.shapes)]
-        return result_of(self.request, samples, profile.speed(samples), profile.angle(samples), self.z,
-                         samples[shapes_n], self.shapes[:len(shapes_n)])
+        return result_of(self.request, samples, profile.speed(samples) if speed is None else speed,
+                         profile.angle(samples) if angle is None else angle, self.z, samples[shapes_n],
+                         self.shapes[:len(shapes_n)])
 
 
 def simulate(model: Model, profile: SpeedProfile, excitations: list[Excitation], dt: float,

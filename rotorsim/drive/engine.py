@@ -28,11 +28,12 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..assembly import Model
+from ..errors import SimulationError
 from ..excitation import Unbalance
 from ..polar_inertia import polar_inertia
 from ..profiles import SpeedProfile
-from ..simulation import Progress, RunInterrupted, RunRequest, RunRequestError, RunupResult, progress_stride, result_of
-from ..transient import internal_steps, weight_force
+from ..simulation import Progress, RunInterrupted, RunRequest, RunRequestError, RunupResult, progress_stride
+from ..transient import Recorder, internal_steps, weight_force
 from .bearing_stepper import DrivenBearingStepper
 from .curves import Drive, DriveError, TableCurve
 from .stepper import DrivenStepper, SpinState, Unbalances
@@ -151,8 +152,7 @@ class DrivenEngine:
         return rec.result(samples, top)
 
 
-def _diverged(t: float):
-    from ..errors import SimulationError
+def _diverged(t: float) -> SimulationError:
     return SimulationError(f"the torque-driven run is no longer finite at t = {t:.6g} s")
 
 
@@ -163,21 +163,17 @@ def _powers(drive: Drive, s: SpinState, t: float) -> tuple[float, float]:
 
 
 class _Recorder:
-    """The samples of a torque-driven run."""
+    """The samples of a torque-driven run: the lateral ones (:class:`rotorsim.transient.Recorder`) and the spin's."""
 
     def __init__(self, request: RunRequest, n: int, stepper: DrivenStepper):
-        model = request.model
-        self.request, self.stepper = request, stepper
-        obs = [model.z_dof(i) for i in request.nodes]
-        self.cols = np.array([i for i, d in enumerate(obs) if d is not None], dtype=int)
-        self.rows = np.array([d for d in obs if d is not None], dtype=int)
-        self.z = np.zeros((n, len(obs)), dtype=complex)
+        self.lateral = Recorder(request, n)
+        self.stepper = stepper
         self.cols_of = {name: np.zeros(n) for name in ("speed", "angle", "torque", "supply", "accel", "unbalance")}
         self.checks: list[tuple[float, float, float, float]] = []     # (t, drive work, losses, energy)
-        self.snap_at = request.snapshot_samples()
-        self.shapes_n: list[int] = []
-        self.shapes: list[np.ndarray] = []
-        self.count = 0
+
+    @property
+    def count(self) -> int:
+        return self.lateral.count
 
     def balance(self, t: float, s: SpinState, work: float, lost: float) -> None:
         """An energy checkpoint: the work and losses up to t, and the energy at t."""
@@ -185,21 +181,16 @@ class _Recorder:
 
     def record(self, n: int, s: SpinState, t: float) -> None:
         drive, c = self.stepper.drive, self.cols_of
-        self.z[n, self.cols] = s.z[self.rows]
         c["speed"][n], c["angle"][n], c["accel"][n] = s.speed, s.angle, s.accel
         c["torque"][n], c["supply"][n] = drive.motor_torque(s.speed, t), drive.supply(t)
         c["unbalance"][n] = self.stepper.unbalance_torque(s)
-        if n in self.snap_at:
-            self.shapes_n.append(n)
-            self.shapes.append(self.request.model.expand(s.z)[0])
-        self.count = n + 1
+        self.lateral.record(n, s.z)          # last: it counts the sample
 
     def result(self, samples: np.ndarray, top: float) -> DrivenResult:
         c, m = self.cols_of, self.count
         curve = self.stepper.drive.curve
         beyond = top if isinstance(curve, TableCurve) and curve.beyond(top) else None
-        run = result_of(self.request, samples, c["speed"], c["angle"], self.z, samples[self.shapes_n],
-                        self.shapes)
+        run = self.lateral.result(samples, c["speed"], c["angle"])
         if m < len(samples):
             run = run.truncated(m)
         checks = np.array(self.checks, dtype=float).reshape(-1, 4)

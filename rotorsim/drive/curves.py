@@ -201,15 +201,16 @@ class Drive:
         return (self.curve.torque(speed, s) - self.load_torque - self.drag * speed,
                 self.curve.slope(speed, s) - self.drag)
 
+    def full_supply_torque(self, speed: float) -> float:
+        """The net torque (motor - load - drag) at ``speed`` at full supply (N m)."""
+        return self.curve.torque(speed, 1.0) - self.load_torque - self.drag * speed
+
     def free_speed(self, start: float = 0.0) -> float | None:
         """The speed above ``start`` where the net torque at full supply falls to zero: where the bare rotor would
         settle (rad/s); None where it stays positive up to the curve's top speed (a table whose end torque exceeds
         the load: its held end value drives on)."""
         top = max(self.curve.top_speed(), start)
-
-        def net(w: float) -> float:
-            return self.curve.torque(w, 1.0) - self.load_torque - self.drag * w
-
+        net = self.full_supply_torque
         if net(top) > 0:
             return None
         grid = np.linspace(start, top, 201)

@@ -63,16 +63,26 @@ class Stationary:
                 "passes": self.passes, "free_speed": self.free_speed}
 
 
+class _Resonance:
+    """T_res of one model and its unbalances at any speeds: the steady solver built once."""
+
+    def __init__(self, model: Model, unbalances: list[Unbalance]):
+        self.solver = SteadySolver(model, unbalances)
+        self.unbalances = unbalances
+        self.dofs = [model.z_dof(model.rotor.node_at(u.at)) for u in unbalances]
+
+    def __call__(self, speeds) -> np.ndarray:
+        speeds = np.asarray(speeds, dtype=float)
+        forward, _ = self.solver.parts(speeds, self.dofs)
+        torque = np.zeros_like(speeds)
+        for k, u in enumerate(self.unbalances):
+            torque -= u.me * speeds**2 * (forward[:, k] * np.exp(-1j * u.phase)).imag
+        return torque
+
+
 def resonance_torque(model: Model, unbalances: list[Unbalance], speeds) -> np.ndarray:
     """T_res (N m) at ``speeds`` (rad/s): the torque the steady vibration takes from the drive (module docstring)."""
-    solver = SteadySolver(model, unbalances)
-    speeds = np.asarray(speeds, dtype=float)
-    dofs = [model.z_dof(model.rotor.node_at(u.at)) for u in unbalances]
-    forward, _ = solver.parts(speeds, dofs)
-    torque = np.zeros_like(speeds)
-    for k, u in enumerate(unbalances):
-        torque -= u.me * speeds**2 * (forward[:, k] * np.exp(-1j * u.phase)).imag
-    return torque
+    return _Resonance(model, unbalances)(speeds)
 
 
 def stationary(model: Model, drive: Drive, unbalances: list[Unbalance], criticals, start: float = 0.0) \
@@ -81,6 +91,7 @@ def stationary(model: Model, drive: Drive, unbalances: list[Unbalance], critical
     docstring): the window is cut at the drive's free speed (where its net torque at full supply is zero; the
     ratio is meaningless beyond), and a critical whose window lies above it is never reached."""
     out = []
+    resonance = _Resonance(model, unbalances)
     free = drive.free_speed(start)
     top = drive.curve.top_speed() if free is None else free
     for wc in sorted(float(w) for w in criticals):
@@ -93,16 +104,17 @@ def stationary(model: Model, drive: Drive, unbalances: list[Unbalance], critical
         # A capture is a stationary motion near the resonance's peak: the window ends where the drag has fallen to
         # half its peak beyond it (further on, where the drive's own torque runs out, the rotor settles at the
         # drive's own top speed, which is no capture).
-        drag = resonance_torque(model, unbalances, grid)
+        drag = resonance(grid)
         peak = int(np.argmax(drag))
         beyond = np.flatnonzero(drag[peak:] < 0.5 * drag[peak])
-        grid = grid[:peak + (int(beyond[0]) if len(beyond) else len(grid) - peak)]
+        cut = peak + (int(beyond[0]) if len(beyond) else len(grid) - peak)
+        grid, drag = grid[:cut], drag[:cut]
         if len(grid) < 3:
             continue
-        ratio = _ratio(model, drive, unbalances, grid)
+        ratio = _net(drive, grid) / drag
         i = int(np.argmin(ratio))
         if 0 < i < len(grid) - 1:
-            best = minimize_scalar(lambda w: float(_ratio(model, drive, unbalances, np.array([w]))[0]),
+            best = minimize_scalar(lambda w: float(_net(drive, np.array([w]))[0] / resonance([w])[0]),
                                    bounds=(grid[i - 1], grid[i + 1]), method="bounded",
                                    options={"xatol": 1e-9 * wc})
             at, margin = float(best.x), float(best.fun)
@@ -118,6 +130,6 @@ def stationary(model: Model, drive: Drive, unbalances: list[Unbalance], critical
     return out
 
 
-def _ratio(model: Model, drive: Drive, unbalances, speeds: np.ndarray) -> np.ndarray:
-    net = np.array([drive.curve.torque(w, 1.0) - drive.load_torque - drive.drag * w for w in speeds])
-    return net / resonance_torque(model, unbalances, speeds)
+def _net(drive: Drive, speeds: np.ndarray) -> np.ndarray:
+    """The drive's net torque at full supply at ``speeds`` (N m)."""
+    return np.array([drive.full_supply_torque(float(w)) for w in speeds])

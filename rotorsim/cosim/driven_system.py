@@ -160,9 +160,8 @@ def _result(run, system: DrivenSystem, names, motor_index, motor_vr, H: float, s
     result = RunupResult(model.rotor.name, model.scheme, t, series["speed"], series["angle"], nodes,
                          model.node_positions[nodes], z, np.zeros(0), np.zeros((0, model.rotor.n_nodes)),
                          system.internal_step)
-    empty = np.zeros(0)
-    return DrivenResult(result, series["motor_torque"], series["supply"], series["spin_acceleration"],
-                        series["unbalance_torque"], empty, empty, empty, empty, system.inertia, None)
+    return DrivenResult.without_balance(result, series["motor_torque"], series["supply"], series["spin_acceleration"],
+                                        series["unbalance_torque"], system.inertia, None)
 
 
 def _start(system: DrivenSystem) -> tuple[float, float]:

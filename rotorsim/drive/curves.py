@@ -201,6 +201,11 @@ class Drive:
         return (self.curve.torque(speed, s) - self.load_torque - self.drag * speed,
                 self.curve.slope(speed, s) - self.drag)
 
+    def beyond_table(self, top: float) -> float | None:
+        """``top`` (the highest speed a run reached) when the curve is a table that ends below it (its torque held
+        at the end value there), else None."""
+        return top if isinstance(self.curve, TableCurve) and self.curve.beyond(top) else None
+
     def full_supply_torque(self, speed: float) -> float:
         """The net torque (motor - load - drag) at ``speed`` at full supply (N m)."""
         return self.curve.torque(speed, 1.0) - self.load_torque - self.drag * speed

@@ -35,7 +35,7 @@ from ..profiles import SpeedProfile
 from ..simulation import Progress, RunInterrupted, RunRequest, RunRequestError, RunupResult, progress_stride
 from ..transient import Recorder, internal_steps, weight_force
 from .bearing_stepper import DrivenBearingStepper
-from .curves import Drive, DriveError, TableCurve
+from .curves import Drive, DriveError
 from .stepper import DrivenStepper, SpinState, Unbalances
 
 
@@ -90,6 +90,14 @@ class DrivenResult:
     energy: np.ndarray
     inertia: float
     beyond_table: float | None = None
+
+    @classmethod
+    def without_balance(cls, run: RunupResult, motor_torque, supply, accel, unbalance_torque, inertia: float,
+                        beyond_table: float | None) -> DrivenResult:
+        """The result of an engine that does not integrate the energy (the FMU's, libcosim's): no checkpoints."""
+        empty = np.zeros(0)
+        return cls(run, motor_torque, supply, accel, unbalance_torque, empty, empty.copy(), empty.copy(),
+                   empty.copy(), inertia, beyond_table)
 
     @property
     def energy_balance_error(self) -> float:
@@ -188,8 +196,7 @@ class _Recorder:
 
     def result(self, samples: np.ndarray, top: float) -> DrivenResult:
         c, m = self.cols_of, self.count
-        curve = self.stepper.drive.curve
-        beyond = top if isinstance(curve, TableCurve) and curve.beyond(top) else None
+        beyond = self.stepper.drive.beyond_table(top)
         run = self.lateral.result(samples, c["speed"], c["angle"])
         if m < len(samples):
             run = run.truncated(m)

@@ -19,7 +19,6 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..drive.curves import TableCurve
 from ..drive.engine import DrivenRequest, DrivenResult
 from ..simulation import Progress, RunInterrupted, progress_stride, result_of
 from . import variables as v
@@ -96,8 +95,5 @@ def _result(driven: DrivenRequest, samples: np.ndarray, raw: np.ndarray, shapes_
     kept = min(len(shapes), len(shapes_t))
     run = result_of(request, samples, speed, angle, z, shapes_t[:kept], shapes[:kept])
     supply = np.array([drive.supply(float(s)) for s in samples])
-    top = float(speed.max())
-    beyond = top if isinstance(drive.curve, TableCurve) and drive.curve.beyond(top) else None
-    empty = np.zeros(0)
-    return DrivenResult(run, torque.copy(), supply, accel.copy(), unbalance.copy(), empty, empty.copy(), empty.copy(),
-                        empty.copy(), driven.inertia, beyond)
+    return DrivenResult.without_balance(run, torque.copy(), supply, accel.copy(), unbalance.copy(), driven.inertia,
+                                        drive.beyond_table(float(speed.max())))

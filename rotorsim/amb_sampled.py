@@ -21,11 +21,18 @@ and its eigenvalues mu give the sampled system's modes, s = ln(mu) / T: stable i
 is matched to a mode of the ideal continuous model (every AMB its spring-damper, :func:`rotorsim.modal.modal`)
 by :func:`rotorsim.cosim.loop.matched_modes`, a mode above the Nyquist frequency pi / T read through its
 alias.  Continuous AMBs (T = 0) stay the spring-dampers they are in the eigen analysis.
+
+:func:`damped_modes` is the one place that says which modes a rotor has: the sampled system's with digital AMBs,
+else the continuous model's; the damped critical speeds and the verifier's expectation take theirs from it, and
+:mod:`rotorsim.sampled_steady` gives the sampled system's steady response from the same :class:`Plant`.  An
+engine that does not sample the controllers (numpy, the rotor FMU alone) runs :func:`continuous_rotor`
+(:func:`runs_continuous` warns of it).
 """
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+import warnings
+from dataclasses import dataclass, replace
 
 import numpy as np
 import scipy.linalg as la
@@ -34,9 +41,9 @@ import scipy.sparse as sp
 from .assembly import Model
 from .cosim.loop import LoopMode, matched_modes
 from .cosim.ports import amb_supports
-from .errors import InputError
-from .modal import modal
-from .model import Support
+from .errors import InputError, RotorWarning
+from .modal import DampedMode, log_decrement, modal
+from .model import Rotor, Support
 from .speed_system import SpeedSystem
 
 
@@ -69,6 +76,24 @@ def digital_ambs(model: Model) -> list[tuple[int, Support]]:
     return [(node, s) for node, s in amb_supports(model) if s.digital]
 
 
+def continuous_rotor(rotor: Rotor) -> Rotor:
+    """``rotor`` with its digital AMBs replaced by their ideal continuous controllers (no sampling, no low-pass):
+    the machine an engine that does not sample them (numpy, the rotor FMU alone) simulates."""
+    return replace(rotor, supports=tuple(replace(s, sample_period=0.0, lowpass=0.0) if s.digital else s
+                                         for s in rotor.supports))
+
+
+def runs_continuous(rotor: Rotor, engine) -> bool:
+    """Whether ``engine`` (an Engine) runs ``rotor``'s digital AMBs as continuous controllers: it does unless it
+    says it samples them (``samples_controllers``, the libcosim engines).  A warning says so when it does."""
+    if not any(s.digital for s in rotor.supports) or getattr(engine, "samples_controllers", False):
+        return False
+    warnings.warn(RotorWarning(f"rotor '{rotor.name}': this engine runs the digital AMBs as their continuous "
+                               "controllers (the sampled ones run in libcosim: --engine cosim); its runs and their "
+                               "prediction are of the continuous machine", "continuous controllers"), stacklevel=2)
+    return True
+
+
 def period_of(model: Model) -> float:
     """The one sample period of the model's digital AMBs (they must share it: one controller's clock)."""
     periods = sorted({s.sample_period for _, s in digital_ambs(model)})
@@ -83,8 +108,6 @@ def period_of(model: Model) -> float:
 def _plant(model: Model) -> tuple[Model, list[int]]:
     """The model without its digital AMBs' equivalent springs and dampers, their -ks springs instead, and their
     free z DOF."""
-    from dataclasses import replace
-
     ambs = digital_ambs(model)
     dofs = [int(model.z_dof(node)) for node, _ in ambs]      # type: ignore[arg-type]  # an AMB node moves
     k = np.zeros(model.n_dof)
@@ -96,30 +119,55 @@ def _plant(model: Model) -> tuple[Model, list[int]]:
         dofs
 
 
+@dataclass(frozen=True, eq=False)
+class Plant:
+    """The rotor between samples at one spin speed: X' = A X + B y (X = (x, x'), x = z or [z; conj z] as
+    ``doubled``), its AMBs' command gains K_c (y = K_c X unfiltered), their filters' a, and M^-1."""
+
+    doubled: bool
+    a: np.ndarray
+    b: np.ndarray
+    gain: np.ndarray
+    a_filter: np.ndarray
+    m_inv: np.ndarray
+
+    @classmethod
+    def of(cls, model: Model, speed: float, doubled_form: bool | None = None) -> Plant:
+        T = period_of(model)
+        plant, dofs = _plant(model)
+        system = SpeedSystem.of(plant, speed, doubled_form)
+        m, d, k = (a.toarray() for a in (system.M, system.D, system.K))
+        n = m.shape[0]
+        ambs = digital_ambs(model)
+        columns = list(zip(dofs, ambs, strict=True))
+        if system.doubled:                           # (z, conj z): each AMB acts on conj z alike
+            columns += [(model.n_dof + dof, amb) for dof, amb in zip(dofs, ambs, strict=True)]
+        e = np.zeros((n, len(columns)))
+        gain = np.zeros((len(columns), 2 * n))
+        for j, (dof, (_, s)) in enumerate(columns):
+            e[dof, j] = 1.0
+            gain[j, dof], gain[j, n + dof] = s.kp, s.kd
+        a_filter = np.array([math.exp(-2 * math.pi * s.lowpass * T) if s.lowpass else 0.0
+                             for _, (_, s) in columns])
+        m_inv = la.inv(m)
+        a = np.block([[np.zeros((n, n)), np.eye(n)], [-m_inv @ k, -m_inv @ d]])
+        b = np.vstack([np.zeros((n, len(columns))), -m_inv @ e])          # the force on the node is -y
+        return cls(system.doubled, a, b, gain, a_filter, m_inv)
+
+    def closed_loop(self, phi: np.ndarray, gamma: np.ndarray) -> np.ndarray:
+        """The map of (X_k, y_{k-1}) from one period's Phi and Gamma (module docstring)."""
+        keep = np.diag(1 - self.a_filter)
+        return np.block([[phi + gamma @ keep @ self.gain, gamma @ np.diag(self.a_filter)],
+                         [keep @ self.gain, np.diag(self.a_filter)]])
+
+
 def closed_loop(model: Model, speed: float) -> np.ndarray:
     """The sampled system's closed-loop map over one sample period at spin ``speed`` (module docstring)."""
     T = period_of(model)
-    plant, dofs = _plant(model)
-    system = SpeedSystem.of(plant, speed)
-    m, d, k = (a.toarray() for a in (system.M, system.D, system.K))
-    n = m.shape[0]
-    ambs = digital_ambs(model)
-    columns = list(zip(dofs, ambs, strict=True))
-    if system.doubled:                           # (z, conj z): each AMB acts on conj z alike
-        columns += [(model.n_dof + dof, amb) for dof, amb in zip(dofs, ambs, strict=True)]
-    e = np.zeros((n, len(columns)))
-    gain = np.zeros((len(columns), 2 * n))
-    for j, (dof, (_, s)) in enumerate(columns):
-        e[dof, j] = 1.0
-        gain[j, dof], gain[j, n + dof] = s.kp, s.kd
-    a_filter = np.array([math.exp(-2 * math.pi * s.lowpass * T) if s.lowpass else 0.0 for _, (_, s) in columns])
-    m_inv = la.inv(m)
-    a = np.block([[np.zeros((n, n)), np.eye(n)], [-m_inv @ k, -m_inv @ d]])
-    b = np.vstack([np.zeros((n, len(columns))), -m_inv @ e])          # the force on the node is -y
-    lifted = la.expm(np.block([[a, b], [np.zeros((len(columns), 2 * n + len(columns)))]]) * T)
-    phi, gamma = lifted[:2 * n, :2 * n], lifted[:2 * n, 2 * n:]
-    keep = np.diag(1 - a_filter)
-    return np.block([[phi + gamma @ keep @ gain, gamma @ np.diag(a_filter)], [keep @ gain, np.diag(a_filter)]])
+    p = Plant.of(model, speed)
+    size, inputs = p.a.shape[0], p.b.shape[1]
+    lifted = la.expm(np.block([[p.a, p.b], [np.zeros((inputs, size + inputs))]]) * T)
+    return p.closed_loop(lifted[:size, :size], lifted[:size, size:])
 
 
 def sampled_modes(model: Model, speed: float, modes: int = 4, continuous=None) -> SampledAnalysis:
@@ -132,3 +180,24 @@ def sampled_modes(model: Model, speed: float, modes: int = 4, continuous=None) -
     worst = np.log(mu[np.argmax(np.abs(mu))]) / T
     return SampledAnalysis(float(speed), T, float(np.abs(mu).max()), tuple(found), float(worst.real),
                            float(abs(worst.imag)))
+
+
+def sampled_damped_modes(model: Model, speed: float, count: int = 4) -> tuple[DampedMode, ...]:
+    """The sampled system's modes at ``speed`` as damped modes: each of the ideal continuous model's ``count``
+    lowest with the sampled root that answers to it (s = ln(mu) / T, read through its alias above the Nyquist
+    frequency), whirling as the continuous mode does (its forward fraction); by ascending damped frequency."""
+    continuous = modal(model, [speed], count)[0].modes
+    found = sampled_modes(model, speed, count, continuous=continuous).modes
+    modes = [DampedMode(m.root, abs(m.root.imag), -m.root.real / abs(m.root), log_decrement(m.root),
+                        c.forward_fraction, c.direction, m.root.real <= 0)
+             for m, c in zip(found, continuous, strict=True)]
+    return tuple(sorted(modes, key=lambda m: m.frequency))
+
+
+def damped_modes(model: Model, speed: float, count: int = 4) -> tuple[DampedMode, ...]:
+    """The ``count`` lowest damped modes at ``speed`` of the machine the rotor file describes: with digital AMBs
+    the sampled system's (:func:`sampled_damped_modes`), else the continuous model's (:func:`rotorsim.modal.modal`).
+    The damped critical speeds and the verifier's expectation are of these."""
+    if digital_ambs(model):
+        return sampled_damped_modes(model, speed, count)
+    return modal(model, [speed], count)[0].modes

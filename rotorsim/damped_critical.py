@@ -7,7 +7,10 @@ a damped synchronous critical speed (Im s = Omega): the spin at which mode k
 whirls once per revolution.  Unlike the undamped critical speeds of
 :mod:`rotorsim.synchronous` they exist for cross-coupled bearings too, and they
 take every damping into account (Rayleigh, supports, bearings with their cross
-terms, magnetic bearings' kd), as ROSS's ``run_critical_speed`` does.
+terms, magnetic bearings' kd), as ROSS's ``run_critical_speed`` does.  With digital
+AMBs they are the sampled system's (:func:`rotorsim.amb_sampled.damped_modes`): its
+roots' frequencies are those the machine whirls at; each shape is then the continuous
+model's mode nearest the sampled root.
 
 Roots are bracketed on a grid of speeds (:data:`POINTS` from 0 to a top that is
 doubled until ``count`` roots are found, at most :data:`DOUBLINGS` times; the
@@ -34,9 +37,10 @@ import numpy as np
 import scipy.sparse as sp
 import scipy.sparse.linalg as sla
 
+from .amb_sampled import damped_modes
 from .assembly import Model
 from .errors import InputError
-from .modal import HEAVY_DAMPING_RATIO, DampedMode, modal
+from .modal import HEAVY_DAMPING_RATIO, DampedMode
 from .speed_system import SpeedSystem, whirls
 
 #: Speeds of the bracketing grid, and how often its top may double.
@@ -111,7 +115,7 @@ def damped_critical_speeds(model: Model, count: int = 4) -> tuple[DampedCritical
     asked = min(count + 4, model.n_dof - 1)
 
     def frequencies(speed: float) -> list[float]:
-        return [m.frequency for m in _resonant(modal(model, [speed], asked)[0].modes)]
+        return [m.frequency for m in _resonant(damped_modes(model, speed, asked))]
 
     at_rest = frequencies(0.0)
     if not at_rest:
@@ -135,7 +139,7 @@ def damped_critical_speeds(model: Model, count: int = 4) -> tuple[DampedCritical
         # the mode whirling at w; of a degenerate pair (forward and backward alike: two roots at one speed)
         # the one not yet taken
         taken = {c.direction for c in found if abs(c.speed - w) <= 1e-9 * w}
-        nearest = sorted(_resonant(modal(model, [w], asked)[0].modes), key=lambda m: abs(m.frequency - w))
+        nearest = sorted(_resonant(damped_modes(model, w, asked)), key=lambda m: abs(m.frequency - w))
         mode = next((m for m in nearest if m.direction not in taken), nearest[0])
         found.append(DampedCritical(w, mode, *mode_shape(model, w, mode.eigenvalue, not model.is_isotropic)))
     return tuple(found)
@@ -157,7 +161,7 @@ def damped_critical_near(model: Model, guess: float, ratio: float = 1.0, directi
     scale = abs(ratio)
 
     def branch(speed: float) -> list[DampedMode]:
-        return [m for m in _resonant(modal(model, [speed], modes)[0].modes)
+        return [m for m in _resonant(damped_modes(model, speed, modes))
                 if whirls(m.direction, direction)]
 
     start = branch(guess)

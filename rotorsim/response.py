@@ -40,9 +40,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .amb_sampled import digital_ambs
 from .assembly import Model, warn_outside_tables
 from .errors import InputError
 from .excitation import BackwardForce, Excitation, RatioForce, Unbalance
+from .sampled_steady import SampledBands
 from .speed_system import HarmonicBands
 
 #: An orbit whose backward part is at most this fraction of its forward part is a circle (no tilt).
@@ -172,7 +174,8 @@ class SteadySolver:
                              f"Omega / n), got n = {', '.join(f'{n:g}' for n in ratios)}")
         #: |n|: the response is at whirl frequency Omega / |n| (1 for unbalances and synchronous forces).
         self.ratio = abs(ratios[0])
-        self._bands = HarmonicBands(model)
+        #: the (z, conj z) equations at each speed: with digital AMBs the sampled system's (rotorsim.sampled_steady)
+        self._bands = SampledBands(model) if digital_ambs(model) else HarmonicBands(model)
         n2 = 2 * model.n_dof
         self._unbalance = np.zeros(n2, dtype=complex)     # times Omega^2
         self._constant = np.zeros(n2, dtype=complex)
@@ -189,6 +192,8 @@ class SteadySolver:
         places = default_probes(model) if probes is None else [float(p) for p in probes]
         found = [node_dof(model, at, f"probe {k}") for k, at in enumerate(places, 1)]
         warn_outside_tables(model, speeds)
+        if isinstance(self._bands, SampledBands):
+            self._bands.check_stable(speeds)
         forward, backward = self.parts(speeds, [dof for _, dof in found])
         return SteadyResponse(speeds, self.excitations,
                               tuple(ProbeResponse(at, node, forward[:, k], backward[:, k])

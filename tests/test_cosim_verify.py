@@ -29,3 +29,27 @@ def test_first_forward_critical_speed_is_confirmed_in_libcosim():
     assert abs(delay["phase_lag"] - 2 * check.predicted * delay["communication_step"]) < 1e-12
     assert delay["lead"] == pytest.approx(1.5 * delay["communication_step"], rel=1e-12)
     assert abs(delay["damping_error"]) <= 0.01
+
+
+def test_digital_controllers_are_verified_against_the_sampled_system():
+    """two-disc-amb-digital.toml (10 kHz controllers with a 2 kHz low-pass) co-simulated in libcosim at T / 5: the
+    backward critical speeds' run-ups agree with the sampled system's expected peaks within 0.05 % (measured
+    -0.0008 % and -0.0028 %), where the continuous model expects mode 2's peak 0.5 % lower (717.3 rad/s against
+    720.9): the verifier now predicts the machine that runs.  The runs read an AF above the continuous model's
+    1 / (2 zeta) ~ 11: their damping is the sampled system's."""
+    from rotorsim.assembly import assemble
+    from rotorsim.excitation import for_ratio
+    from verification.expectation import expect
+
+    rotor = load_rotor("verification/cases/two-disc-amb-digital.toml")
+    report = verify(rotor, modes=2, ratios=(-1.0,), engine=CosimEngine(), engine_name="cosim")
+    assert [c.passed for c in report.checks] == [True, True]
+    assert all(abs(c.error_pct) < 0.05 for c in report.checks)
+    second = report.checks[1]
+    continuous = expect(assemble(load_rotor("verification/cases/two-disc-amb.toml")),
+                        for_ratio(-1.0, second.at, 1.0), second.at, second.predicted, -1.0, "backward",
+                        [c.predicted for c in report.checks], 6)
+    assert second.expected / continuous.peak - 1 > 0.004
+    assert second.af.measured > 2 / (2 * continuous.zeta)
+    (delay, _) = cosim_delays(rotor, report)
+    assert delay["communication_step"] == pytest.approx(2e-5, rel=1e-12) and delay["sample_period"] == 1e-4

@@ -7,7 +7,8 @@ backward for backward ones (:func:`rotorsim.diagnostics.track_run`).  None
 when the response does not fall to 1/sqrt(2) of its peak inside the window.
 
 Predicted: 1/(2 zeta) (light damping; docs/diagnostics.md, section 4), zeta of
-the damped mode of :func:`rotorsim.modal.modal` at the critical spin speed
+the damped mode (:func:`rotorsim.amb_sampled.damped_modes`: the sampled system's
+with digital AMBs) at the critical spin speed
 whose whirl is in the check's direction and whose damped frequency is closest
 to the critical whirl frequency.  None, with the reason, when that mode is
 not damped (zeta <= 0: an undamped or an unstable mode has no finite AF).
@@ -20,9 +21,9 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+from rotorsim.amb_sampled import damped_modes
 from rotorsim.assembly import Model
 from rotorsim.diagnostics import DiagnosticsError, track_run, track_summary
-from rotorsim.modal import modal
 from rotorsim.simulation import RunupResult
 from rotorsim.speed_system import whirls
 
@@ -60,7 +61,7 @@ class Amplification:
 def damped_zeta(model: Model, spin: float, whirl: float, modes: int, direction: str | None = None) -> float:
     """zeta of the damped mode at ``spin`` (rad/s) whose damped frequency is closest to ``whirl``,
     among those whirling in ``direction`` (all if None or if none does)."""
-    found = modal(model, [spin], modes=modes)[0].modes
+    found = damped_modes(model, spin, modes)
     pick = [m for m in found if whirls(m.direction, direction)] or list(found)
     return min(pick, key=lambda m: abs(m.frequency - whirl)).damping_ratio
 

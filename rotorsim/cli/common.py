@@ -115,11 +115,30 @@ def load_model(args) -> Model:
 
 
 def model_doc(model: Model) -> dict:
-    """What a result's JSON says of the model: the rotor's name, the mass scheme, the beam options and, when
-    it has journal supports, how their tables were computed (:func:`journals_doc`)."""
-    doc = {"rotor": model.rotor.name, "scheme": model.scheme, "beam": beam_doc(model.rotor)}
+    """What a result's JSON says of the model: the rotor's name, the mass scheme, the beam options, when
+    it has journal supports how their tables were computed (:func:`journals_doc`), and with digital AMBs their
+    ``sample_period`` (s: the damped modes and the steady response are then the sampled system's)."""
+    doc: dict = {"rotor": model.rotor.name, "scheme": model.scheme, "beam": beam_doc(model.rotor)}
     journals = journals_doc(model.rotor)
-    return {**doc, "journals": journals} if journals else doc
+    if journals:
+        doc["journals"] = journals
+    if (period := sample_period(model)) is not None:
+        doc["sample_period"] = period
+    return doc
+
+
+def sample_period(model: Model) -> float | None:
+    """The digital AMBs' sample period (s), None without them."""
+    from ..amb_sampled import digital_ambs, period_of
+
+    return period_of(model) if digital_ambs(model) else None
+
+
+def sampled_text(model: Model) -> str:
+    """" of the sampled system (...)" for a model with digital AMBs, else "": what its damped modes and steady
+    response are of."""
+    period = sample_period(model)
+    return "" if period is None else f" of the sampled system (digital AMBs sampling every {period:.4g} s)"
 
 
 def journals_doc(rotor: Rotor) -> list[dict]:

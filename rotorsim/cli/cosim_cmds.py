@@ -3,7 +3,6 @@ its magnetic-bearing controllers."""
 from __future__ import annotations
 
 import argparse
-import math
 import warnings
 
 from ..cosim.amb_fmu import build_amb_fmu
@@ -260,31 +259,13 @@ def communication_step(args, model, internal_step: float, profile):
                     f"{_compensation(choice)}",)
 
 
-#: A package with digital controllers steps at most T / DIGITAL_STEPS: its free decay's damping ratios are then
-#: within 1 % of the sampled system's (tests/test_amb_sampled.py; 0.06 % at T / 25).
-DIGITAL_STEPS = 5
-
-
-def _divisor_step(period: float, least: int) -> float:
-    """The largest step T / N, N >= ``least``, that is a whole number of nanoseconds and divides T exactly (libcosim
-    steps in nanoseconds): a sample of the controllers then always falls on a communication point."""
-    ns = round(period * 1e9)
-    if abs(period * 1e9 - ns) > 1e-6 * max(ns, 1):
-        raise UsageError(f"the controllers' sample period {period:.6g} s is not a whole number of nanoseconds: "
-                         "libcosim's steps cannot divide it")
-    for n in range(least, 100 * least + 1):
-        if ns % n == 0:
-            return ns // n * 1e-9
-    raise UsageError(f"no step of whole nanoseconds divides the sample period {period:.6g} s into {least} or more "
-                     "parts: give --communication-step")
-
-
 def _digital_step(args, model, internal_step: float):
-    """The communication step of a package with digital controllers: T / N, the largest such step not above the
-    rotor FMU's internal step nor T / DIGITAL_STEPS (or --communication-step, warned of when it does not divide T),
+    """The communication step of a package with digital controllers: rotorsim.cosim.digital's T / N (or
+    --communication-step, warned of when it does not divide T),
     the controllers compensating the master's delay on the actuator's continuous ks z only."""
     from ..amb_sampled import period_of
     from ..cosim import loop as lp
+    from ..cosim.digital import digital_step
 
     T = period_of(model)
     if args.communication_step is not None:
@@ -294,7 +275,7 @@ def _digital_step(args, model, internal_step: float):
                                        f"period {T:.4g} s: their samples fall inside steps, on held inputs",
                                        "digital step"), stacklevel=2)
     else:
-        step = _divisor_step(T, max(DIGITAL_STEPS, math.ceil(T / internal_step - 1e-9)))
+        step = digital_step(model, internal_step)
     lead = 0.0 if args.no_compensation else lp.COMPENSATION * step
     return lp.StepChoice(step, (), lead), (
         f"digital controllers sampling every {T:.4g} s: communication step {step:.3g} s = T/{round(T / step)}; "

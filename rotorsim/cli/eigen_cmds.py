@@ -21,6 +21,7 @@ from .common import (
     missing_text,
     model_doc,
     print_json,
+    sampled_text,
     writable_target,
 )
 from .messages import note
@@ -168,8 +169,8 @@ def run_critical(args) -> int:
         for c in crit.critical:
             print(f"  {speed_text(c.speed, unit):>14s}  {c.direction:8s} (forward fraction {c.forward_fraction:.3f})")
     if damped is not None:
-        print("  damped (a damped mode whirls at the spin speed), with the steady response's peak (an unbalance, or "
-              "a backward force, at the station of largest orbit):")
+        print(f"  damped{sampled_text(model)} (a damped mode whirls at the spin speed), with the steady response's "
+              "peak (an unbalance, or a backward force, at the station of largest orbit):")
         for d in damped:
             p = d["peak"]
             af = "-" if p is None or p["amplification_factor"] is None else format(p["amplification_factor"], ".3g")

@@ -32,6 +32,7 @@ from .common import (
     load_model,
     model_doc,
     print_json,
+    sampled_text,
     speeds_from_args,
     writable_target,
 )
@@ -151,8 +152,8 @@ def _peak_line(p: ResponsePeak, unit: str) -> str:
 
 def _text(model, response: SteadyResponse, found, unit: str) -> None:
     r = response
-    print(f"{model.rotor.name} ({model.scheme}): steady forced response at {len(r.speeds)} spin speed"
-          f"{'s' if len(r.speeds) > 1 else ''}")
+    print(f"{model.rotor.name} ({model.scheme}): steady forced response{sampled_text(model)} at {len(r.speeds)} "
+          f"spin speed{'s' if len(r.speeds) > 1 else ''}")
     if len(r.speeds) <= TABLE_SPEEDS:
         for probe in r.probes:
             print(f"  at {probe.at:g} m:       speed        major (m)    minor (m)    x amp (m)  x phase   "

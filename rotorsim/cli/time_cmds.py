@@ -8,7 +8,7 @@ from types import SimpleNamespace
 
 import numpy as np
 
-from ..assembly import Model
+from ..assembly import Model, assemble
 from ..campbell import CriticalSpeeds, campbell, critical_speeds
 from ..eigen import RatioSolver
 from ..errors import InputError
@@ -197,6 +197,16 @@ def ramp_error(args, err: ProfileError) -> str:
     return f"--rate: {err}"
 
 
+def continuous_model(model: Model, engine: str) -> Model:
+    """``model``, or, with digital AMBs and an engine that runs them continuous (not cosim; warned of), the
+    continuous machine that engine simulates, so that what is predicted beside the run is of it too."""
+    from ..amb_sampled import continuous_rotor, runs_continuous
+
+    if engine == "cosim" or not runs_continuous(model.rotor, None):
+        return model
+    return assemble(continuous_rotor(model.rotor), model.scheme)
+
+
 def run_runup(args) -> int:
     if args.drive is not None:
         from ..drive.files import load_drive
@@ -210,7 +220,7 @@ def run_runup(args) -> int:
     if args.capture_band is not None or args.capture_time is not None:
         raise UsageError("--capture-band and --capture-time belong to --drive")
     args.engine = args.engine or ENGINES[0]
-    model = load_model(args)
+    model = continuous_model(load_model(args), args.engine)
     profile = _profile(args)
     top = float(profile.omega.max())
     limit = speed_limit(model)
@@ -393,6 +403,13 @@ def run_verify(args) -> int:
     else:
         print(format_report(report, unit_of(args)))
         for d in delays or ():
+            if d["damping_error"] is None:       # digital controllers
+                parts = round(d["sample_period"] / d["communication_step"])
+                print(f"  {d['check']}: H = {d['communication_step']:.4g} s = T/{parts} of the controllers' sample "
+                      f"period T = {d['sample_period']:.4g} s; predicted: the sampled "
+                      f"system; the master's one-step delay on the commands adds a phase lag {d['phase_lag']:.3g} rad "
+                      f"at {speed_text(d['whirl'], unit_of(args))}")
+                continue
             print(f"  {d['check']}: H = {d['communication_step']:.4g} s (the loop analysis' step), controllers "
                   f"compensating the 2H delay (lead {d['lead']:.3g} s, phase lag {d['phase_lag']:.3g} rad "
                   f"uncompensated at {speed_text(d['whirl'], unit_of(args))}); the co-simulated mode's damping "
@@ -482,17 +499,28 @@ def cosim_delays(rotor, report) -> list[dict]:
     """Per check of a co-simulated verification: the communication step the loop analysis chose for its runs
     (rotorsim.cosim.engine.CosimEngine: stable and accurate up to the window's top speed, the controllers
     compensating the delay), the lead, the uncompensated phase lag 2 W H, and the co-simulated damping ratio
-    and frequency of the check's mode against the continuous model's (docs/cosim.md, section 6)."""
-    from ..assembly import assemble
+    and frequency of the check's mode against the continuous model's (docs/cosim.md, section 6).  With digital
+    controllers: the step dividing their sample period (rotorsim.cosim.digital), the sample period, and the master's
+    one-step phase lag W H on their commands; the prediction is then the sampled system's, whose errors the loop
+    analysis of continuous controllers does not give (null)."""
+    from ..amb_sampled import digital_ambs, period_of
+    from ..cosim.digital import digital_step
     from ..cosim.engine import NANOSECONDS, step_nanoseconds
     from ..cosim.loop import COMPENSATION, run_choice
 
     model = assemble(rotor, report.scheme)
+    digital = bool(digital_ambs(model))
     out = []
     for c in report.checks:
+        whirl = c.predicted / abs(c.ratio)
+        if digital:
+            step = step_nanoseconds(digital_step(model, c.plan.dt)) / NANOSECONDS
+            out.append({"check": f"mode {c.mode}, n = {c.ratio:+g}", "whirl": whirl, "communication_step": step,
+                        "lead": COMPENSATION * step, "phase_lag": whirl * step, "sample_period": period_of(model),
+                        "damping_error": None, "frequency_error": None})
+            continue
         choice = run_choice(model, c.plan.dt, [c.plan.low, c.plan.high], start=c.plan.dt)
         step = step_nanoseconds(choice.step) / NANOSECONDS
-        whirl = c.predicted / abs(c.ratio)
         modes = [m for a in choice.analyses for m in a.modes]
         nearest = min(modes, key=lambda m: abs(m.frequency - whirl))
         out.append({"check": f"mode {c.mode}, n = {c.ratio:+g}", "whirl": whirl, "communication_step": step,

@@ -26,9 +26,11 @@ from pathlib import Path
 
 import numpy as np
 
+from ..amb_sampled import digital_ambs
 from ..errors import FMUError, InputError
 from ..profiles import SpeedProfile
 from ..simulation import RunInterrupted, RunRequest, RunRequestError, RunupResult, progress_stride, snapshot_steps
+from .digital import digital_step
 from .loop import COMPENSATION, run_choice
 from .ports import amb_supports
 from .system import ROTOR, build_system, read_system
@@ -184,6 +186,9 @@ class PackageEngine:
     must be the package's.  Samples every ``sample_every`` communication steps of ``communication_step``
     (default: the package's internal step); ``lead``: the controllers' delay compensation (s, 0: none)."""
 
+    #: Digital AMB controllers run sampled, as the machine's (verification.verify predicts the sampled system).
+    samples_controllers = True
+
     def __init__(self, ssp, communication_step: float | None = None, lead: float = 0.0):
         self.ssp = Path(ssp)
         self.communication_step = communication_step
@@ -222,9 +227,12 @@ class CosimEngine:
     request's ``dt``) and runs it with :class:`PackageEngine`.  The communication step is
     ``communication_step`` when given (rounded down to whole nanoseconds); by default the loop analysis
     chooses it (:func:`rotorsim.cosim.loop.run_choice`, at the profile's lowest, highest and breakpoint speeds): the
-    largest step up to ``dt`` that is stable and accurate for the modes up to the run's top speed.  The
+    largest step up to ``dt`` that is stable and accurate for the modes up to the run's top speed; with digital
+    controllers the step of :func:`rotorsim.cosim.digital.digital_step`, a divisor of their sample period.  The
     controllers compensate the loop's delay (``lead`` = ``lead_steps`` steps; by default
     :data:`rotorsim.cosim.loop.COMPENSATION`, 0: uncompensated)."""
+
+    samples_controllers = True
 
     def __init__(self, communication_step: float | None = None, lead_steps: float = COMPENSATION):
         self.communication_step = communication_step
@@ -242,6 +250,8 @@ class CosimEngine:
             return step_nanoseconds(self.communication_step) / NANOSECONDS
         if not amb_supports(request.model):     # no controllers: no loop, one internal step per step
             return step_nanoseconds(request.dt) / NANOSECONDS
+        if digital_ambs(request.model):          # digital controllers: a step dividing their sample period
+            return step_nanoseconds(digital_step(request.model, request.dt)) / NANOSECONDS
         choice = run_choice(request.model, request.dt, request.profile.omega, self.lead_steps, start=request.dt)
         return step_nanoseconds(choice.step) / NANOSECONDS
 

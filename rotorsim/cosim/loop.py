@@ -56,6 +56,7 @@ class LoopMode:
     damping_ratio: float
     cosim_frequency: float
     cosim_damping_ratio: float
+    root: complex = 0j        # the co-simulated s itself (1/s), read through its alias, Im s of the mode's sign
 
     @property
     def frequency_error(self) -> float:
@@ -184,7 +185,8 @@ def matched_modes(mu: np.ndarray, period: float, continuous, doubled: bool, unwr
             free[int(np.argmin(partner))] = False
         k = int(np.argmin([abs(c[i] - complex(sigma, sign * omega)) for c, sign in zip(shifted, signs, strict=True)]))
         match = shifted[k][i]
-        found.append(LoopMode(omega, mode.damping_ratio, float(abs(match.imag)), float(-match.real / abs(match))))
+        root = complex(match.real, math.copysign(abs(match.imag), mode.eigenvalue.imag))
+        found.append(LoopMode(omega, mode.damping_ratio, float(abs(match.imag)), float(-match.real / abs(match)), root))
     return found
 
 

@@ -94,8 +94,10 @@ def test_cosimulation_follows_the_sampled_system(tmp_path, steps, tolerance):
     """The package's digital controller FMUs (sample period 50 us, 2 kHz low-pass) in libcosim at T / steps,
     compensated: a constant-speed run's first two modes (matrix pencil) have the sampled system's damping ratios
     within 1 % (T / 5; measured 0.9 %) and 0.3 % (T / 25; measured 0.06 %), a fifth below the continuous
-    model's."""
+    model's; and the co-simulation's own analysis (rotorsim.cosim.digital, the master's delay included) predicts
+    each measured damping ratio within 0.15 % (predicted -0.86 % and -0.05 % from the sampled system's)."""
     from rotorsim.cli.excitation_args import parse_excitation
+    from rotorsim.cosim.digital import analyse_digital
     from rotorsim.cosim.engine import run_system
     from rotorsim.cosim.loop import COMPENSATION
     from rotorsim.cosim.system import build_system
@@ -111,10 +113,12 @@ def test_cosimulation_follows_the_sampled_system(tmp_path, steps, tolerance):
     run = run_system(ssp, SpeedProfile.constant(speed, 0.2), H, lead=COMPENSATION * H)
     every = int(round(2e-4 / H))
     s = pencil(run.z[run.t >= 0.01, 0][::every], H * every, 6)
-    for mode in predicted.modes:
+    cosim = analyse_digital(model, H, T / 10, speed, 2, lead=COMPENSATION * H, sampled=predicted)
+    for mode, co in zip(predicted.modes, cosim.modes, strict=True):
         nearest = s[np.argmin(np.abs(np.abs(s.imag) - mode.cosim_frequency))]
         assert abs(nearest.imag) == pytest.approx(mode.cosim_frequency, rel=1e-4)
         assert -nearest.real / abs(nearest) == pytest.approx(mode.cosim_damping_ratio, rel=tolerance)
+        assert -nearest.real / abs(nearest) == pytest.approx(co.cosim_damping_ratio, rel=1.5e-3)
         assert mode.cosim_damping_ratio < 0.85 * mode.damping_ratio
 
 
@@ -140,3 +144,71 @@ def test_modal_command(tmp_path, capsys):
     assert first["sampled_damping_ratio"] < first["damping_ratio"]
     assert main(["modal", str(path), "--speed", "500", "--modes", "2"]) == 0
     assert "the sampled system" in capsys.readouterr().out
+
+
+def test_an_unstable_sampled_package_is_refused_and_grows_as_predicted(tmp_path, capsys):
+    """two-disc-amb-digital.toml with T = 200 us and a 1 kHz low-pass: `system` says the sampled system is unstable
+    at rest; `cosim` refuses the run (exit 2, one line naming the growing mode) unless --allow-unstable; and the
+    libcosim run at 300 rad/s at T / 5, once its amplitude has grown 100x over the unbalance response, grows at the
+    rate the co-simulation's analysis predicts (5 %; measured 92.8 1/s against 93.3), 12 % faster than the sampled
+    system alone (83.2 1/s): the master's delay on the commands."""
+    from rotorsim.cli.excitation_args import parse_excitation
+    from rotorsim.cosim.digital import analyse_digital
+    from rotorsim.cosim.engine import run_system
+    from rotorsim.cosim.loop import COMPENSATION
+    from rotorsim.cosim.system import build_system
+    from rotorsim.profiles import SpeedProfile
+
+    text = open("verification/cases/two-disc-amb-digital.toml").read()
+    path = tmp_path / "unstable.toml"
+    path.write_text(text.replace("sample_period = 1e-4", "sample_period = 2e-4").replace("lowpass = 2000.0",
+                                                                                         "lowpass = 1000.0"))
+    ssp = tmp_path / "u.ssp"
+    assert main(["system", str(path), "-o", str(ssp), "--json"]) == 0
+    loop = json.loads(capsys.readouterr().out)["loop"]
+    assert loop["sampled"] and not loop["stable"] and loop["spectral_radius"] > 1
+    assert main(["cosim", str(ssp), "--from", "290", "--to", "300", "--rate", "50"]) == 2
+    err = capsys.readouterr().err
+    assert "unstable at spin" in err and "--allow-unstable" in err and len(err.strip().splitlines()) == 1
+    model = assemble(load_rotor(path))
+    machine = sampled_modes(model, 300.0, 4)
+    H = 2e-4 / 5
+    predicted = analyse_digital(model, H, H, 300.0, lead=COMPENSATION * H)
+    assert not machine.stable and not predicted.stable
+    package = build_system(model, tmp_path / "p.ssp", [parse_excitation("unbalance", 0.25, 1e-4)],
+                           internal_step=H)
+    result = run_system(package, SpeedProfile.constant(300.0, 0.3), H, lead=COMPENSATION * H)
+    amplitude = np.abs(result.z).max(axis=1)
+    envelope = np.maximum.accumulate(amplitude)
+    grown = envelope > 100 * envelope[int(0.02 / H)]
+    window = grown & (result.t > result.t[np.argmax(grown)])
+    assert window.sum() > 100
+    measured = np.polyfit(result.t[window], np.log(envelope[window]), 1)[0]
+    assert measured == pytest.approx(predicted.growth_rate, rel=0.05)
+    assert measured > 1.08 * machine.growth_rate
+
+
+def test_cosim_of_a_digital_package_takes_the_step_its_analysis_chooses(tmp_path, capsys):
+    """`cosim` of two-disc-amb-digital.toml's package over 280-300 rad/s: by default T / 20 = 5 us, the largest
+    divisor of T at which the co-simulation keeps the sampled system's first modes within 1 % in damping (the JSON
+    loop says so, against the sampled system, with the machine's own analysis beside it); a given T / 10 is stable
+    but warned of as inaccurate (-2.7 %), and a step that does not divide T is warned of and left unanalysed."""
+    from rotorsim.cosim.digital import analyse_digital
+
+    ssp = tmp_path / "d.ssp"
+    assert main(["system", "verification/cases/two-disc-amb-digital.toml", "-o", str(ssp)]) == 0
+    capsys.readouterr()
+    ramp = ["--from", "280", "--to", "300", "--rate", "400", "--no-log"]
+    assert main(["cosim", str(ssp), *ramp, "--json"]) == 0
+    doc = json.loads(capsys.readouterr().out)
+    assert doc["communication_step"] == pytest.approx(5e-6, rel=1e-12)
+    loop = doc["loop"]
+    assert loop["reference"] == "sampled system" and loop["stable"] and loop["sampled"]["stable"]
+    assert all(abs(m["cosim_damping_ratio"] / m["damping_ratio"] - 1) <= 0.01 for m in loop["modes"][:2])
+    model = assemble(load_rotor("verification/cases/two-disc-amb-digital.toml"))
+    coarser = analyse_digital(model, 1e-5, 1e-5, 300.0, lead=1.5e-5)
+    assert coarser.stable and coarser.modes[1].damping_error < -0.01
+    assert main(["cosim", str(ssp), *ramp, "--communication-step", "1e-5"]) == 0
+    assert "stable but not accurate" in capsys.readouterr().err
+    assert main(["cosim", str(ssp), *ramp, "--communication-step", "3e-5"]) == 0
+    assert "does not divide" in capsys.readouterr().err

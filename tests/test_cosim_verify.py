@@ -32,17 +32,20 @@ def test_first_forward_critical_speed_is_confirmed_in_libcosim():
 
 
 def test_digital_controllers_are_verified_against_the_sampled_system():
-    """two-disc-amb-digital.toml (10 kHz controllers with a 2 kHz low-pass) co-simulated in libcosim at T / 5: the
-    backward critical speeds' run-ups agree with the sampled system's expected peaks within 0.05 % (measured
-    -0.0008 % and -0.0028 %), where the continuous model expects mode 2's peak 0.5 % lower (717.3 rad/s against
-    720.9): the verifier now predicts the machine that runs.  The runs read an AF above the continuous model's
-    1 / (2 zeta) ~ 11: their damping is the sampled system's."""
+    """two-disc-amb-digital.toml (10 kHz controllers with a 2 kHz low-pass) co-simulated in libcosim: the backward
+    critical speeds' run-ups agree with the sampled system's expected peaks within 0.05 % (measured -0.0008 % and
+    -0.0028 %), where the continuous model expects mode 2's peak 0.5 % lower (717.3 rad/s against 720.9): the
+    verifier predicts the machine that runs.  The runs read an AF above the continuous model's 1 / (2 zeta) ~ 11:
+    their damping is the sampled system's.  They run at T / 5 (a quarter of the default's cost; the analysis puts
+    the co-simulated damping 11 % below the sampled system's there, which the peak speeds do not feel); the default
+    step the delay statement gives is T / 20 (mode 1; T / 32 for mode 2, whose window reaches the next modes), where
+    that error is within 1 %."""
     from rotorsim.assembly import assemble
     from rotorsim.excitation import for_ratio
     from verification.expectation import expect
 
     rotor = load_rotor("verification/cases/two-disc-amb-digital.toml")
-    report = verify(rotor, modes=2, ratios=(-1.0,), engine=CosimEngine(), engine_name="cosim")
+    report = verify(rotor, modes=2, ratios=(-1.0,), engine=CosimEngine(communication_step=2e-5), engine_name="cosim")
     assert [c.passed for c in report.checks] == [True, True]
     assert all(abs(c.error_pct) < 0.05 for c in report.checks)
     second = report.checks[1]
@@ -51,5 +54,8 @@ def test_digital_controllers_are_verified_against_the_sampled_system():
                         [c.predicted for c in report.checks], 6)
     assert second.expected / continuous.peak - 1 > 0.004
     assert second.af.measured > 2 / (2 * continuous.zeta)
-    (delay, _) = cosim_delays(rotor, report)
-    assert delay["communication_step"] == pytest.approx(2e-5, rel=1e-12) and delay["sample_period"] == 1e-4
+    for delay in cosim_delays(rotor, report):
+        assert delay["sample_period"] == 1e-4
+        parts = 1e-4 / delay["communication_step"]
+        assert parts >= 20 and abs(parts - round(parts)) < 1e-9          # T / 20 for mode 1, T / 32 for mode 2
+        assert abs(delay["damping_error"]) <= 0.01

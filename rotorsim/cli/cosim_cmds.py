@@ -100,6 +100,9 @@ def run_system_cmd(args) -> int:
     ambs = [float(model.node_positions[n]) for n, _ in amb_supports(model)]
     digital = any(s.digital for _, s in amb_supports(model))
     loop = _loop_at_rest(model, step) if ambs and not digital else None
+    if digital:
+        from ..amb_sampled import sampled_modes
+        loop = {**sampled_modes(model, 0.0, 4).as_dict(), "sampled": True}
     doc = {"rotor": model.rotor.name, "ssp": str(out), "ambs_at": ambs, "excitation": args.excitation,
            "node_at": at, "internal_step": step, "loop": loop}
     if args.json:
@@ -107,16 +110,18 @@ def run_system_cmd(args) -> int:
         return 0
     print(f"{model.rotor.name}: system written to {out} (rotor FMU with {len(ambs)} ports, "
           f"{len(ambs)} AMB controller FMUs; internal step {step:.3g} s)")
-    if digital:
-        print("  digital controllers: the co-simulation is the sampled system (`rotorsim modal` gives its modes); "
-              "`rotorsim cosim` steps it at a divisor of their sample period")
     if loop is not None:
         verdict = "stable" if loop["stable"] else (f"UNSTABLE: a mode at {loop['growth_frequency']:.6g} rad/s grows "
                                                    f"at {loop['growth_rate']:.4g} 1/s")
-        print(f"  co-simulated loop at rest, communication step {step:.3g} s, controllers as written "
-              f"(uncompensated): {verdict} (spectral radius {loop['spectral_radius']:.6f}); the largest stable "
-              f"step is {loop['largest_stable_step']:.3g} s (`rotorsim cosim` compensates and analyses its run's "
-              "speeds)")
+        if digital:
+            print(f"  digital controllers: the co-simulation is the sampled system, at rest {verdict} (spectral "
+                  f"radius {loop['spectral_radius']:.6f}; `rotorsim modal` gives its modes); `rotorsim cosim` steps "
+                  "it at a divisor of their sample period")
+        else:
+            print(f"  co-simulated loop at rest, communication step {step:.3g} s, controllers as written "
+                  f"(uncompensated): {verdict} (spectral radius {loop['spectral_radius']:.6f}); the largest stable "
+                  f"step is {loop['largest_stable_step']:.3g} s (`rotorsim cosim` compensates and analyses its "
+                  "run's speeds)")
     return 0
 
 
@@ -177,7 +182,7 @@ def run_cosim(args) -> int:
         raise UsageError(ramp_error(args, err)) from None
     out = writable_target("--out", args.out, (".csv", ".npz")) if args.out else None
     model = info.model
-    choice, lines = communication_step(args, model, info.internal_step, profile)
+    choice, lines, loop = communication_step(args, model, info.internal_step, profile)
     H = choice.step
     notes = info.notes
     kind = notes.get("excitation", "unbalance")
@@ -185,8 +190,7 @@ def run_cosim(args) -> int:
     run_args = argparse.Namespace(**vars(args), rotor=args.ssp, scheme=model.scheme, engine="cosim", excitation=kind)
     return run_and_report(run_args, "cosim", model, profile, excitation, model.rotor.node_at(excitation.at), H, out,
                           lambda: PackageEngine(args.ssp, H, lead=choice.lead),
-                          extra={"communication_step": H, "compensation": choice.lead > 0,
-                                 "loop": choice.as_dict() if choice.analyses else None},
+                          extra={"communication_step": H, "compensation": choice.lead > 0, "loop": loop},
                           lines=lines)
 
 
@@ -221,17 +225,23 @@ def _run_driven_package(args, info) -> int:
 
 
 def communication_step(args, model, internal_step: float, profile):
-    """The step of a cosim run and the loop analysed at it (rotorsim.cosim.loop), at the profile's speeds
-    (rotorsim.cosim.loop.run_speeds), the controllers compensating the delay unless --no-compensation: by
-    default the largest step both stable and accurate for the modes up to the run's top speed; a given one
-    refused when unstable (unless --allow-unstable), warned of when inaccurate."""
+    """The step of a cosim run, the lines that say why, and the JSON of the loop analysed at it
+    (rotorsim.cosim.loop), at the profile's speeds (rotorsim.cosim.loop.run_speeds), the controllers compensating
+    the delay unless --no-compensation: by default the largest step both stable and accurate for the modes up
+    to the run's top speed; a given one refused when unstable (unless --allow-unstable), warned of when
+    inaccurate.  Digital controllers: :func:`_digital_step`."""
+    if any(s.digital for _, s in amb_supports(model)):
+        return _digital_step(args, model, internal_step, profile)
+    choice, lines = _continuous_step(args, model, internal_step, profile)
+    return choice, lines, choice.as_dict() if choice.analyses else None
+
+
+def _continuous_step(args, model, internal_step: float, profile):
     from ..cosim import loop as lp
 
     if not amb_supports(model):          # no controllers: no loop, the package's own step
         step = step_nanoseconds(internal_step if args.communication_step is None else args.communication_step) * 1e-9
         return lp.StepChoice(step, ()), ("no controllers in the package: no co-simulated loop to analyse",)
-    if any(s.digital for _, s in amb_supports(model)):
-        return _digital_step(args, model, internal_step)
     speeds, top = lp.run_speeds(profile.omega)
     search = lp.LoopSearch(model, internal_step, speeds, lead_steps=0.0 if args.no_compensation else lp.COMPENSATION)
     if args.communication_step is None:
@@ -259,28 +269,67 @@ def communication_step(args, model, internal_step: float, profile):
                     f"{_compensation(choice)}",)
 
 
-def _digital_step(args, model, internal_step: float):
-    """The communication step of a package with digital controllers: rotorsim.cosim.digital's T / N (or
-    --communication-step, warned of when it does not divide T),
-    the controllers compensating the master's delay on the actuator's continuous ks z only."""
-    from ..amb_sampled import period_of
+#: What the co-simulation of digital controllers is compared with.
+SAMPLED = "the sampled system's"
+
+
+def _digital_step(args, model, internal_step: float, profile):
+    """The communication step of a package with digital controllers, the lines that say why, and the loop's JSON.
+
+    The sampled system (rotorsim.amb_sampled: the machine, with its physical delay) is analysed at the run's
+    speeds and refused when unstable (unless --allow-unstable).  The step is rotorsim.cosim.digital's: by default
+    the largest T / N at which the co-simulation keeps the sampled system's modes; a given one refused when it makes
+    the co-simulation unstable, warned of when inaccurate, and, when it does not divide T, run unanalysed (its
+    samples fall inside steps).  The controllers compensate the master's delay on the actuator's ks z only."""
+    from ..amb_sampled import period_of, sampled_modes
     from ..cosim import loop as lp
-    from ..cosim.digital import digital_step
+    from ..cosim.digital import digital_choice
 
     T = period_of(model)
-    if args.communication_step is not None:
-        step = step_nanoseconds(args.communication_step) * 1e-9
-        if abs(T / step - round(T / step)) > 1e-6:
-            warnings.warn(RotorWarning(f"--communication-step {step:.4g} s does not divide the controllers' sample "
-                                       f"period {T:.4g} s: their samples fall inside steps, on held inputs",
-                                       "digital step"), stacklevel=2)
-    else:
-        step = digital_step(model, internal_step)
-    lead = 0.0 if args.no_compensation else lp.COMPENSATION * step
-    return lp.StepChoice(step, (), lead), (
-        f"digital controllers sampling every {T:.4g} s: communication step {step:.3g} s = T/{round(T / step)}; "
-        "the run is the sampled system (`rotorsim modal` gives its modes) with the master's one-step delay on "
-        "the commands; the loop analysis of continuous controllers does not apply",)
+    speeds, top = lp.run_speeds(profile.omega)
+    machine = max((sampled_modes(model, w, 4) for w in speeds), key=lambda a: a.spectral_radius)
+    if not machine.stable:
+        _unstable(args, f"the sampled system (digital AMBs every {T:.4g} s) is unstable at spin {machine.speed:.6g} "
+                        f"rad/s: a mode at {machine.growth_frequency:.6g} rad/s grows at {machine.growth_rate:.4g} 1/s "
+                        f"(spectral radius {machine.spectral_radius:.6f}); a shorter sample_period or a higher "
+                        "lowpass stabilises it")
+    lead_steps = 0.0 if args.no_compensation else lp.COMPENSATION
+    given = None if args.communication_step is None else step_nanoseconds(args.communication_step) * 1e-9
+    sampled_doc = {**machine.as_dict(), "stable": machine.stable}
+    if given is not None and abs(T / given - round(T / given)) > 1e-6:
+        warnings.warn(RotorWarning(f"--communication-step {given:.4g} s does not divide the controllers' sample "
+                                   f"period {T:.4g} s: their samples fall inside steps, on held inputs (not "
+                                   "analysed)", "digital step"), stacklevel=2)
+        choice = lp.StepChoice(given, (), lead_steps * given)
+        return choice, (f"digital controllers sampling every {T:.4g} s: communication step {given:.3g} s, not a "
+                        "divisor of T: the co-simulation is not analysed",), \
+            {"stable": None, "reference": "sampled system", "sampled": sampled_doc, "lead": choice.lead}
+    choice = digital_choice(model, internal_step, profile.omega, lead_steps, step=given)
+    if given is not None and not choice.stable:
+        worst = choice.worst
+        _unstable(args, f"--communication-step {given:.3g} s: the co-simulation of the digital controllers is "
+                        f"unstable at spin {worst.speed:.6g} rad/s: a mode at {worst.growth_frequency:.6g} rad/s grows "
+                        f"at {worst.growth_rate:.4g} 1/s (spectral radius {worst.spectral_radius:.6f}) where the "
+                        f"sampled system is stable; the default step is "
+                        f"{digital_choice(model, internal_step, profile.omega, lead_steps).step:.3g} s")
+    error = _worst_error(choice, top, SAMPLED)
+    if given is not None and choice.stable and not choice.accurate(top):
+        warnings.warn(RotorWarning(f"--communication-step {given:.3g} s is stable but not accurate: {error}",
+                                   "inaccurate step"), stacklevel=2)
+    how = "given" if given is not None else "chosen by the analysis"
+    loop = {**choice.as_dict(), "reference": "sampled system", "sampled": sampled_doc}
+    return choice, (f"digital controllers sampling every {T:.4g} s: the machine is the sampled system, "
+                    f"{'stable' if machine.stable else 'UNSTABLE'} (spectral radius {machine.spectral_radius:.6f}); "
+                    f"communication step {choice.step:.3g} s = T/{round(T / choice.step)} ({how}): the co-simulation "
+                    f"{'stable' if choice.stable else 'UNSTABLE'}, {error}; "
+                    f"{_compensation(choice)} on the actuators' ks z",), loop
+
+
+def _unstable(args, text: str) -> None:
+    """Refuse an unstable run (one line) unless --allow-unstable, then warn."""
+    if not args.allow_unstable:
+        raise UsageError(text + " (--allow-unstable runs it anyway)")
+    warnings.warn(RotorWarning(text + "; run anyway (--allow-unstable)", "unstable step"), stacklevel=3)
 
 
 def _compensation(choice) -> str:
@@ -289,9 +338,11 @@ def _compensation(choice) -> str:
     return f"controllers compensating the delay (lead {choice.lead:.3g} s)"
 
 
-def _worst_error(choice, top: float) -> str:
-    """The largest co-simulated damping ratio error of the modes up to ``top`` rad/s (the first always)."""
+def _worst_error(choice, top: float, reference: str = "the continuous model's") -> str:
+    """The largest co-simulated damping ratio error of the modes up to ``top`` rad/s (the first always), against
+    ``reference``."""
     modes = [(m, a.speed) for a in choice.analyses for i, m in enumerate(a.modes) if i == 0 or m.frequency <= top]
     m, speed = max(modes, key=lambda pair: abs(pair[0].damping_error))
     return (f"mode at {m.frequency:.4g} rad/s (spin {speed:.4g} rad/s): damping ratio {m.cosim_damping_ratio:.4g} "
-            f"co-simulated against {m.damping_ratio:.4g} ({m.damping_error:+.1%}), frequency {m.frequency_error:+.1e}")
+            f"co-simulated against {reference} {m.damping_ratio:.4g} ({m.damping_error:+.1%}), frequency "
+            f"{m.frequency_error:+.1e}")

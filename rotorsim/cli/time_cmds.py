@@ -403,12 +403,12 @@ def run_verify(args) -> int:
     else:
         print(format_report(report, unit_of(args)))
         for d in delays or ():
-            if d["damping_error"] is None:       # digital controllers
+            if "sample_period" in d:       # digital controllers
                 parts = round(d["sample_period"] / d["communication_step"])
                 print(f"  {d['check']}: H = {d['communication_step']:.4g} s = T/{parts} of the controllers' sample "
-                      f"period T = {d['sample_period']:.4g} s; predicted: the sampled "
-                      f"system; the master's one-step delay on the commands adds a phase lag {d['phase_lag']:.3g} rad "
-                      f"at {speed_text(d['whirl'], unit_of(args))}")
+                      f"period T = {d['sample_period']:.4g} s; the master's delay on their commands (phase lag "
+                      f"{d['phase_lag']:.3g} rad at {speed_text(d['whirl'], unit_of(args))}) leaves the sampled "
+                      f"mode's damping ratio {d['damping_error']:+.2%}, frequency {d['frequency_error']:+.1e}")
                 continue
             print(f"  {d['check']}: H = {d['communication_step']:.4g} s (the loop analysis' step), controllers "
                   f"compensating the 2H delay (lead {d['lead']:.3g} s, phase lag {d['phase_lag']:.3g} rad "
@@ -500,11 +500,10 @@ def cosim_delays(rotor, report) -> list[dict]:
     (rotorsim.cosim.engine.CosimEngine: stable and accurate up to the window's top speed, the controllers
     compensating the delay), the lead, the uncompensated phase lag 2 W H, and the co-simulated damping ratio
     and frequency of the check's mode against the continuous model's (docs/cosim.md, section 6).  With digital
-    controllers: the step dividing their sample period (rotorsim.cosim.digital), the sample period, and the master's
-    one-step phase lag W H on their commands; the prediction is then the sampled system's, whose errors the loop
-    analysis of continuous controllers does not give (null)."""
+    controllers: the step dividing their sample period (rotorsim.cosim.digital), the sample period, the master's
+    phase lag W H on their commands, and the errors against the sampled system's mode (section 7)."""
     from ..amb_sampled import digital_ambs, period_of
-    from ..cosim.digital import digital_step
+    from ..cosim.digital import digital_choice
     from ..cosim.engine import NANOSECONDS, step_nanoseconds
     from ..cosim.loop import COMPENSATION, run_choice
 
@@ -513,17 +512,16 @@ def cosim_delays(rotor, report) -> list[dict]:
     out = []
     for c in report.checks:
         whirl = c.predicted / abs(c.ratio)
-        if digital:
-            step = step_nanoseconds(digital_step(model, c.plan.dt)) / NANOSECONDS
-            out.append({"check": f"mode {c.mode}, n = {c.ratio:+g}", "whirl": whirl, "communication_step": step,
-                        "lead": COMPENSATION * step, "phase_lag": whirl * step, "sample_period": period_of(model),
-                        "damping_error": None, "frequency_error": None})
-            continue
-        choice = run_choice(model, c.plan.dt, [c.plan.low, c.plan.high], start=c.plan.dt)
+        speeds = [c.plan.low, c.plan.high]
+        choice = (digital_choice(model, c.plan.dt, speeds) if digital
+                  else run_choice(model, c.plan.dt, speeds, start=c.plan.dt))
         step = step_nanoseconds(choice.step) / NANOSECONDS
         modes = [m for a in choice.analyses for m in a.modes]
         nearest = min(modes, key=lambda m: abs(m.frequency - whirl))
-        out.append({"check": f"mode {c.mode}, n = {c.ratio:+g}", "whirl": whirl, "communication_step": step,
-                    "lead": COMPENSATION * step, "phase_lag": 2 * whirl * step, "damping_error": nearest.damping_error,
-                    "frequency_error": nearest.frequency_error})
+        doc = {"check": f"mode {c.mode}, n = {c.ratio:+g}", "whirl": whirl, "communication_step": step,
+               "lead": COMPENSATION * step, "phase_lag": (1 if digital else 2) * whirl * step,
+               "damping_error": nearest.damping_error, "frequency_error": nearest.frequency_error}
+        if digital:
+            doc["sample_period"] = period_of(model)
+        out.append(doc)
     return out

@@ -30,7 +30,7 @@ from ..amb_sampled import digital_ambs
 from ..errors import FMUError, InputError
 from ..profiles import SpeedProfile
 from ..simulation import RunInterrupted, RunRequest, RunRequestError, RunupResult, progress_stride, snapshot_steps
-from .digital import digital_step
+from .digital import digital_choice
 from .loop import COMPENSATION, run_choice
 from .ports import amb_supports
 from .system import ROTOR, build_system, read_system
@@ -228,7 +228,8 @@ class CosimEngine:
     ``communication_step`` when given (rounded down to whole nanoseconds); by default the loop analysis
     chooses it (:func:`rotorsim.cosim.loop.run_choice`, at the profile's lowest, highest and breakpoint speeds): the
     largest step up to ``dt`` that is stable and accurate for the modes up to the run's top speed; with digital
-    controllers the step of :func:`rotorsim.cosim.digital.digital_step`, a divisor of their sample period.  The
+    controllers the step of :func:`rotorsim.cosim.digital.digital_choice`, the largest divisor of their sample period
+    at which the co-simulation keeps the sampled system's modes.  The
     controllers compensate the loop's delay (``lead`` = ``lead_steps`` steps; by default
     :data:`rotorsim.cosim.loop.COMPENSATION`, 0: uncompensated)."""
 
@@ -251,7 +252,8 @@ class CosimEngine:
         if not amb_supports(request.model):     # no controllers: no loop, one internal step per step
             return step_nanoseconds(request.dt) / NANOSECONDS
         if digital_ambs(request.model):          # digital controllers: a step dividing their sample period
-            return step_nanoseconds(digital_step(request.model, request.dt)) / NANOSECONDS
+            choice = digital_choice(request.model, request.dt, request.profile.omega, self.lead_steps)
+            return step_nanoseconds(choice.step) / NANOSECONDS
         choice = run_choice(request.model, request.dt, request.profile.omega, self.lead_steps, start=request.dt)
         return step_nanoseconds(choice.step) / NANOSECONDS
 

@@ -37,6 +37,7 @@ import scipy.linalg as la
 from ..assembly import Model
 from ..errors import InputError
 from ..modal import modal
+from ..model import Support
 from ..speed_system import SpeedSystem
 from .ports import amb_supports, without_ambs
 
@@ -117,39 +118,60 @@ def _step_map(system: SpeedSystem, h: float) -> tuple[np.ndarray, np.ndarray]:
     return p, q
 
 
+@dataclass(frozen=True, eq=False)
+class RotorStep:
+    """One communication step of the rotor FMU with its port forces held: x_{k+1} = ``step_x`` x_k + ``step_u`` u_k
+    (x = (z, z') of the free DOF in the form SpeedSystem.of takes, u the ports' forces, ``columns`` their (DOF,
+    support): each AMB on its z DOF, and in the (z, conj z) form again on conj z)."""
+
+    step_x: np.ndarray
+    step_u: np.ndarray
+    columns: tuple[tuple[int, Support], ...]
+
+    @property
+    def n(self) -> int:
+        """The size of x's z (or [z; conj z])."""
+        return self.step_x.shape[0] // 2
+
+    @classmethod
+    def of(cls, model: Model, communication_step: float, internal_step: float, speed: float) -> RotorStep:
+        free, nodes = without_ambs(model)
+        system = SpeedSystem.of(free, speed)
+        n = system.M.shape[0]
+        steps = internal_steps(communication_step, internal_step)
+        p, q = _step_map(system, communication_step / steps)
+        ambs = [s for _, s in amb_supports(model)]
+        half = model.n_dof
+        # Each port's force acts on its z DOF (and, in the (z, conj z) form, its conjugate on conj z).
+        dofs = [int(model.z_dof(node)) for node in nodes]    # type: ignore[arg-type]  # an AMB's node is never pinned
+        columns = [(dof, s) for dof, s in zip(dofs, ambs, strict=True)]
+        if system.doubled:
+            columns += [(half + dof, s) for dof, s in zip(dofs, ambs, strict=True)]
+        e = np.zeros((n, len(columns)))
+        for j, (dof, _) in enumerate(columns):
+            e[dof, j] = 1.0
+        # [[P, Q E], [0, 1]]^N gives Phi = P^N and Gamma = sum P^i Q E at once.
+        lifted = np.block([[p, q @ e], [np.zeros((len(columns), 3 * n)), np.eye(len(columns))]])
+        power = np.linalg.matrix_power(lifted, steps)
+        phi, gamma = power[:3 * n, :3 * n], power[:3 * n, 3 * n:]
+        # Each step starts from the acceleration of its new force: a = M^-1 (E u - D v - K z) (model_step.c).
+        m_lu = la.lu_factor(system.M.toarray())
+        start = np.vstack([np.eye(2 * n), la.lu_solve(m_lu, -np.hstack([system.K.toarray(), system.D.toarray()]))])
+        push = np.vstack([np.zeros((2 * n, len(columns))), la.lu_solve(m_lu, e)])
+        return cls((phi @ start)[:2 * n], (phi @ push + gamma)[:2 * n], tuple(columns))
+
+
 def closed_loop(model: Model, communication_step: float, internal_step: float, speed: float,
                 lead: float = 0.0) -> np.ndarray:
     """The closed-loop map of the co-simulated system at spin ``speed`` (see the module docstring), the
     controllers extrapolating the displacement by ``lead`` (s): u = -(kp - ks) (z + lead z') - kd z'."""
-    free, nodes = without_ambs(model)
-    system = SpeedSystem.of(free, speed)
-    n = system.M.shape[0]
-    steps = internal_steps(communication_step, internal_step)
-    p, q = _step_map(system, communication_step / steps)
-    ambs = [s for _, s in amb_supports(model)]
-    half = model.n_dof
-    # Each port's force acts on its z DOF (and, in the (z, conj z) form, its conjugate on conj z).
-    dofs = [int(model.z_dof(node)) for node in nodes]    # type: ignore[arg-type]  # an AMB's node is never pinned
-    columns = [(dof, s) for dof, s in zip(dofs, ambs, strict=True)]
-    if system.doubled:
-        columns += [(half + dof, s) for dof, s in zip(dofs, ambs, strict=True)]
-    e = np.zeros((n, len(columns)))
-    gain = np.zeros((len(columns), 3 * n))
-    for j, (dof, s) in enumerate(columns):
-        e[dof, j] = 1.0
+    rotor = RotorStep.of(model, communication_step, internal_step, speed)
+    n, m = rotor.n, len(rotor.columns)
+    gain = np.zeros((m, 2 * n))
+    for j, (dof, s) in enumerate(rotor.columns):
         gain[j, dof] = s.kp - s.ks            # u = -(kp - ks) z - kd z'
         gain[j, n + dof] = s.kd + (s.kp - s.ks) * lead
-    # [[P, Q E], [0, 1]]^N gives Phi = P^N and Gamma = sum P^i Q E at once.
-    lifted = np.block([[p, q @ e], [np.zeros((len(columns), 3 * n)), np.eye(len(columns))]])
-    power = np.linalg.matrix_power(lifted, steps)
-    phi, gamma = power[:3 * n, :3 * n], power[:3 * n, 3 * n:]
-    # Each step starts from the acceleration of its new force: a = M^-1 (E u - D v - K z) (model_step.c).
-    m_lu = la.lu_factor(system.M.toarray())
-    start = np.vstack([np.eye(2 * n), la.lu_solve(m_lu, -np.hstack([system.K.toarray(), system.D.toarray()]))])
-    push = np.vstack([np.zeros((2 * n, len(columns))), la.lu_solve(m_lu, e)])
-    step_x = (phi @ start)[:2 * n]                     # (z, v) at the step's end from (z, v) at its start
-    step_u = (phi @ push + gamma)[:2 * n]
-    return np.block([[step_x, step_u], [-gain[:, :2 * n], np.zeros((len(columns), len(columns)))]])
+    return np.block([[rotor.step_x, rotor.step_u], [-gain, np.zeros((m, m))]])
 
 
 def matched_modes(mu: np.ndarray, period: float, continuous, doubled: bool, unwrap: bool = False) -> list[LoopMode]:

@@ -98,21 +98,30 @@ class DrivenStepper:
         n = model.n_dof
         self.gt = model.G.astype(float).tocsr()
         self.c = model.C.tocsr()
-        # one sparse product per step gives every matrix-vector product the step needs: [G; C; K] [z*, v*, a, v]
-        self.gck = sp.vstack([model.G, model.C, model.K], format="csr").astype(float)
+        # one sparse product per step gives every matrix-vector product the step needs: [G; C; K] [z*, v*, a, v],
+        # its rows interleaved (G row i, C row i, K row i, ...) so that the product reshapes to (n, 12) in place
+        order = (np.arange(3)[None, :] * n + np.arange(n)[:, None]).ravel()
+        self.gck = sp.vstack([model.G, model.C, model.K], format="csr").astype(float)[order]
         self.weight2 = np.column_stack([weight, np.zeros(n)])
-        self._w = np.zeros((3, 4))           # the predictor's coefficients (set per step)
+        self._w = np.zeros((3, 4))           # the predictor's coefficients (set per step length)
         self._w[0, 0] = self._w[1, 1] = self._w[2, 2] = self._w[1, 3] = 1.0
         self._coef = np.zeros((12, 2), dtype=complex)    # the right-hand sides from the products (set per step)
-        self._corrector = np.ones(3)                     # the corrector's coefficients (set per step)
+        self._corrector = np.ones(3)                     # the corrector's coefficients (set per step length)
+        self._h: float | None = None                     # the step length they are set for
         self._mcc = unbalances.mc.conj()
+        self._unbalance = np.zeros(n, dtype=complex)     # sum me e^{j beta} on each z DOF
+        self._unbalance[unbalances.dofs] = unbalances.mc
         self._coef[5, 0] = self._coef[8, 0] = -1.0       # - C v*, - K z* (columns: G, C, K times z*, v*, a, v)
+        self._ab = np.empty_like(self.base.sg)           # the step's matrix, overwritten by its LU each step
 
-    def _spin_terms(self, a: np.ndarray, e: complex, gz: np.ndarray) -> tuple[np.ndarray, complex]:
+    def _spin_terms(self, a: np.ndarray, e: complex, gz: np.ndarray) -> tuple[list[float], complex]:
         """Per column of ``a``: sum me Im(a_d conj u) - (1/2) Im(z^H G a) (gz = G z, e = e^{j phi}), the lateral
         motion's share of J Omega'; and sum me a_d conj u of the first column."""
-        first = (self._mcc * e.conjugate()) @ a[self.unb.dofs]
-        return first.imag - 0.5 * (gz.conj() @ a).imag, complex(first[0])
+        q = -0.5 * gz.conj()                          # one row vector for both terms
+        mu = self._mcc * e.conjugate()
+        q[self.unb.dofs] += mu
+        first = complex(mu @ a[self.unb.dofs, 0])
+        return (q @ a).imag.tolist(), first
 
     def _weight_torque(self, e: complex) -> float:
         """g sum me cos(phi + beta): the unbalances' weight against the spin (N m)."""
@@ -160,33 +169,43 @@ class DrivenStepper:
             raise SimulationError(f"singular step matrix (LAPACK zgbsv info = {info})")
         return x
 
+    def _set_length(self, h: float) -> None:
+        """The coefficients that depend on the step length alone (it changes only where a piece ends)."""
+        p, cv = self._w, self._corrector
+        p[1, 0], p[2, 0], p[2, 1] = h, h * h / 4, h / 2
+        self._coef[0, 1], self._coef[1, 1], self._coef[2, 1] = self.alpha_coefficients(h)
+        cv[0], cv[1] = h * h / 4, h / 2
+        self._static = self.base._static(h)
+        self._h = h
+
     def step(self, s: SpinState, t1: float, h: float) -> tuple[SpinState, float]:
         """The state at t1 = t + h (module docstring), and the power v^H C v the stationary damping took at
         the state ``s`` stepped from (W; it comes with this step's product at no cost)."""
+        if h != self._h:
+            self._set_length(h)
         n, hh = self.model.n_dof, h * h / 4
         al = s.accel
         ws, ps = s.speed + (h / 2) * al, s.angle + h * s.speed + hh * al
         wp, pp = ws + (h / 2) * al, ps + hh * al
         e = cmath.exp(1j * pp)
-        p, c = self._w, self._coef
-        p[1, 0], p[2, 0], p[2, 1] = h, hh, h / 2
-        w = s.x @ p                                   # [z*, v*, a_k, v_k]
-        y = self.gck @ w                              # [G; C; K] w
+        c = self._coef
+        w = s.x @ self._w                             # [z*, v*, a_k, v_k]
+        y = (self.gck @ w).reshape(n, 12)             # per row: G w, C w, K w
         c[0, 0], c[1, 0] = 0.5j * al, 1j * wp         # j (Omega G v* + alpha/2 G z*) - C v* - K z*
-        c[0, 1], c[1, 1], c[2, 1] = self.alpha_coefficients(h)
-        blocks = y.reshape(3, n, 4).transpose(1, 0, 2).reshape(n, 12)
-        rhs = self.weight2 + blocks @ c
-        mu = self.unb.mc * e
-        rhs[self.unb.dofs] += np.multiply.outer(mu, self.unbalance_coefficients(wp, al, h))
+        rhs = y @ c
+        rhs += self.weight2
+        force, force_alpha = self.unbalance_coefficients(wp, al, h)
+        rhs += np.multiply.outer(self._unbalance, (e * force, e * force_alpha))
         sigma = h / 2 * wp + h * h / 8 * al
-        a2 = self._solve(self.base._static(h) - (1j * sigma) * self.base.sg, rhs)
-        a, alpha = self._newton(a2, e, y[:n, 0], wp, al, h, t1)
-        cv = self._corrector
-        cv[0], cv[1] = hh, h / 2
-        x = np.multiply.outer(a, cv)                  # [z* + h^2/4 a, v* + h/2 a, a]
+        ab = self._ab
+        np.multiply(self.base.sg, -1j * sigma, out=ab)
+        ab += self._static
+        a2 = self._solve(ab, rhs)
+        a, alpha = self._newton(a2, e, y[:, 0], wp, al, h, t1)
+        x = np.multiply.outer(a, self._corrector)     # [z* + h^2/4 a, v* + h/2 a, a]
         x[:, :2] += w[:, :2]
-        lost = float(np.vdot(s.x[:, 1], y[n:2 * n, 3]).real)
-        return SpinState(x, ps + hh * alpha, ws + (h / 2) * alpha, alpha), lost
+        lost = np.vdot(s.x[:, 1], y[:, 7]).real
+        return SpinState(x, ps + hh * alpha, ws + (h / 2) * alpha, alpha), float(lost)
 
     def _newton(self, a2: np.ndarray, e: complex, gz: np.ndarray, wp: float, al: float, h: float,
                 t1: float) -> tuple[np.ndarray, float]:
@@ -194,9 +213,9 @@ class DrivenStepper:
         predicted speed wp and acceleration al, e = e^{j phi^p}, gz = G z*: the step's a and alpha."""
         hh = h * h / 4
         torque, slope = self.drive.net_torque(wp, t1)
-        terms, first = self._spin_terms(a2, e, gz)
-        s0 = self.inertia * al - torque + terms[0] + self._weight_torque(e)
-        s1 = self.inertia - slope * h / 2 + terms[1] - hh * first.real
+        (t0, t_alpha), first = self._spin_terms(a2, e, gz)
+        s0 = self.inertia * al - torque + t0 + self._weight_torque(e)
+        s1 = self.inertia - slope * h / 2 + t_alpha - hh * first.real
         if self.gravity:
             s1 -= hh * self.gravity * float((self.unb.mc.sum() * e * -1j).real)
         d = -s0 / s1

@@ -106,6 +106,59 @@ static double spin_term(const Model *m, cplx u, int dof, const cplx *b) {
     return (u.re * b[dof].im - u.im * b[dof].re) - 0.5 * im;
 }
 
+/* spin_term of rhs and of rhs2 in one pass. */
+static void spin_terms(const Model *m, cplx u, int dof, double *of_rhs, double *of_rhs2) {
+    double im = 0, im2 = 0;
+    for (int i = 0; i < m->d->n_dof; i++) {
+        const cplx g = m->gz[i], b = m->rhs[i], b2 = m->rhs2[i];
+        im += g.re * b.im - g.im * b.re;
+        im2 += g.re * b2.im - g.im * b2.re;
+    }
+    *of_rhs = (u.re * m->rhs[dof].im - u.im * m->rhs[dof].re) - 0.5 * im;
+    *of_rhs2 = (u.re * m->rhs2[dof].im - u.im * m->rhs2[dof].re) - 0.5 * im2;
+}
+
+/* The step's right-hand sides in one pass over the bands, from G z*, G v* and G a (zs, vs, a):
+ *   rhs  = f - C v* - K z* + j G (wp v* + al/2 z*),   the residual at the prediction, f = the unbalance
+ *          u (wp^2 - j al) on its DOF and the weight (a torque-driven rotor carries no other force);
+ *   rhs2 = j G (z* / 2 + h/2 v* + 3/8 h^2 a),            its alpha-derivative's G part;
+ *   gz   = G z*. */
+static void driven_rhs(Model *m, double wp, double al, double h, cplx u, int dof) {
+    const RotorData *d = m->d;
+    const int n = d->n_dof, kd = d->kd, bw = 2 * kd + 1;
+    const double hh = h / 2, c3 = 0.375 * h * h;
+    for (int i = 0; i < n; i++) {
+        const int lo = i - kd > 0 ? i - kd : 0, hi = i + kd < n - 1 ? i + kd : n - 1;
+        const double *c = m->C + i * bw + kd - i, *k = d->K + i * bw + kd - i, *g = d->G + i * bw + kd - i;
+        double re = 0, im = 0, gzr = 0, gzi = 0, gvr = 0, gvi = 0, gar = 0, gai = 0;
+        for (int j = lo; j <= hi; j++) {
+            const cplx zs = m->zs[j], vs = m->vs[j], a = m->a[j];
+            re += c[j] * vs.re + k[j] * zs.re;
+            im += c[j] * vs.im + k[j] * zs.im;
+            gzr += g[j] * zs.re;
+            gzi += g[j] * zs.im;
+            gvr += g[j] * vs.re;
+            gvi += g[j] * vs.im;
+            gar += g[j] * a.re;
+            gai += g[j] * a.im;
+        }
+        const double wr = wp * gvr + 0.5 * al * gzr, wi = wp * gvi + 0.5 * al * gzi;
+        m->rhs[i].re = -re - wi;
+        m->rhs[i].im = -im + wr;
+        m->rhs2[i].re = -(0.5 * gzi + hh * gvi + c3 * gai);
+        m->rhs2[i].im = 0.5 * gzr + hh * gvr + c3 * gar;
+        m->gz[i].re = gzr;
+        m->gz[i].im = gzi;
+    }
+    const cplx force = {wp * wp, -al};
+    const cplx f = cmul(u, force);
+    m->rhs[dof].re += f.re;
+    m->rhs[dof].im += f.im;
+    const double g = m->s.p.gravity;
+    if (g != 0)
+        for (int i = 0; i < n; i++) m->rhs[i].im -= g * d->weight[i];
+}
+
 /* Factor S = real_part - j sigma G and solve it for rhs and rhs2. */
 static int solve_two(Model *m, const double *real_part, double sigma) {
     const RotorData *d = m->d;
@@ -160,38 +213,26 @@ static int driven_step(Model *m, double h, double t1) {
     const double wp = ws + hh * al, pp = ps + q * al;
     for (int i = 0; i < n; i++) {
         const cplx z = m->z[i], v = m->v[i], a = m->a[i];
-        const cplx zs = {z.re + h * v.re + q * a.re, z.im + h * v.im + q * a.im};
-        const cplx vs = {v.re + hh * a.re, v.im + hh * a.im};
-        m->zs[i] = zs;
-        m->vs[i] = vs;
-        m->w[i].re = wp * vs.re + 0.5 * al * zs.re;
-        m->w[i].im = wp * vs.im + 0.5 * al * zs.im;
-    }
-    step_rhs(m, wp, al, pp);                          /* the residual at the prediction */
-    for (int i = 0; i < n; i++) {                     /* z* / 2 + h/2 v* + 3/8 h^2 a, then j G of it */
-        m->w[i].re = 0.5 * m->zs[i].re + hh * m->vs[i].re + 0.375 * h * h * m->a[i].re;
-        m->w[i].im = 0.5 * m->zs[i].im + hh * m->vs[i].im + 0.375 * h * h * m->a[i].im;
-    }
-    band_product(m, m->d->G, m->w, m->rhs2);
-    for (int i = 0; i < n; i++) {
-        const double re = m->rhs2[i].re;
-        m->rhs2[i].re = -m->rhs2[i].im;
-        m->rhs2[i].im = re;
+        m->zs[i].re = z.re + h * v.re + q * a.re;
+        m->zs[i].im = z.im + h * v.im + q * a.im;
+        m->vs[i].re = v.re + hh * a.re;
+        m->vs[i].im = v.im + hh * a.im;
     }
     int dof;
     const cplx u = unbalance_at(m, pp, &dof);
+    driven_rhs(m, wp, al, h, u, dof);
     const cplx force = {wp * wp, -al};                 /* the unbalance force per u, and its alpha-derivative */
     const cplx dforce = {h * wp - 0.25 * h * h * force.im, -1.0 + 0.25 * h * h * force.re};
     const cplx du = cmul(u, dforce);
     m->rhs2[dof].re += du.re;
     m->rhs2[dof].im += du.im;
-    band_product(m, m->d->G, m->zs, m->gz);
     if (solve_two(m, m->S0, hh * wp + h * h / 8 * al)) return -1;
-    double T, dT;
+    double T, dT, of_rhs, of_rhs2;
     net_torque(m, wp, t1, &T, &dT);
+    spin_terms(m, u, dof, &of_rhs, &of_rhs2);
     const cplx ad = m->rhs[dof];
-    const double s0 = p->inertia * al - T + spin_term(m, u, dof, m->rhs) + p->gravity * u.re;
-    double s1 = p->inertia - dT * hh + spin_term(m, u, dof, m->rhs2) - q * (u.re * ad.re + u.im * ad.im);
+    const double s0 = p->inertia * al - T + of_rhs + p->gravity * u.re;
+    double s1 = p->inertia - dT * hh + of_rhs2 - q * (u.re * ad.re + u.im * ad.im);
     if (p->gravity != 0) s1 -= q * p->gravity * u.im;
     const double delta = -s0 / s1;
     for (int i = 0; i < n; i++) {

@@ -3,8 +3,8 @@
 Per rotor (the worked example's sommerfeld-rotor.toml, 8 elements; stiff-amb.toml, 18 elements on two
 AMBs): the strong DC motor of sommerfeld-strong.drive.toml for 2 s from rest, and the prescribed ramp over
 the same speeds, the same step and the same samples (every 10th step), in the numpy engine and in the
-FMU engine (the torque-driven FMU against the prescribed-speed FMU).  Issue 26 asks for at most 1.5x;
-each ratio printed is the median of 5 runs each.
+FMU engine (the torque-driven FMU against the prescribed-speed FMU, both with their output buffers).  Issue 26
+asks for at most 1.5x; each ratio printed is the median of 5 runs each.
 
     python benchmarks/drive_bench.py                    (set OPENBLAS_NUM_THREADS=1 to compare)
 """

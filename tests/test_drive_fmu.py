@@ -58,6 +58,25 @@ def both(driven: DrivenRequest):
     return fmu, DrivenEngine().run(driven)
 
 
+@pytest.mark.parametrize("buffer", [1, 7])
+def test_the_output_buffer_carries_the_same_samples(buffer):
+    """A torque-driven FMU with an output buffer (its rows end with speed, spin acceleration, motor and unbalance
+    torque) gives every sample of the unbuffered FMU bit for bit, with a snapshot and a sample grid whose last
+    step is short; the engine's default FMU has one."""
+    model = assemble(stepped())
+    drive = Drive(DCMotor(2.0, 900.0), ramp=0.05)
+    driven = DrivenRequest.of(model, drive, [Unbalance(0.2, 1e-3)], duration=0.1037, dt=2e-4, sample_every=3,
+                              snapshots=2)
+    with FMUEngine(buffer=0) as plain, FMUEngine(buffer=buffer) as buffered, FMUEngine() as default:
+        a, b = plain.run_driven(driven), buffered.run_driven(driven)
+        assert default._slave(driven.request, driven).buffer > 1
+    for name in ("speed", "angle", "z", "shapes"):
+        assert np.array_equal(getattr(a.run, name), getattr(b.run, name)), name
+    for name in ("accel", "motor_torque", "unbalance_torque"):
+        assert np.array_equal(getattr(a, name), getattr(b, name)), name
+    assert len(a.run.t) == len(driven.request.sample_times())
+
+
 def test_through_the_critical_speed_as_the_numpy_engine():
     """The strong DC motor of docs/torque-drive.md takes sommerfeld-rotor.toml through its first critical speed
     (from 115 rad/s, 6 s at 0.4 ms): the FMU's run is the numpy engine's, and so is the verdict."""
@@ -172,7 +191,7 @@ def test_the_spin_state_is_saved_restored_and_serialized(tmp_path):
 
 
 def test_refusals(tmp_path):
-    """A rotor on bearings, a force other than an unbalance, ports, a buffer: refused at export with one line.
+    """A rotor on bearings, a force other than an unbalance, ports: refused at export with one line.
     The FMU refuses a speed or backward force set on it, a torque derivative and a drive file of another version."""
     model = assemble(stepped())
     drive = Drive(DCMotor(2.0, 900.0))
@@ -183,8 +202,6 @@ def test_refusals(tmp_path):
         build_fmu(model, tmp_path / "b.fmu", [BackwardForce(0.2, 1.0)], drive=drive)
     with pytest.raises(FMUInputError, match="no ports"):
         build_fmu(model, tmp_path / "b.fmu", [Unbalance(0.2, 1e-4)], ports=[2], drive=drive)
-    with pytest.raises(FMUInputError, match="no output buffer"):
-        build_fmu(model, tmp_path / "b.fmu", [Unbalance(0.2, 1e-4)], buffer=4, drive=drive)
     with FMUEngine() as engine, pytest.raises(FMUInputError, match="without bearings"):
         engine.run_driven(DrivenRequest.of(bearings, drive, [], duration=0.01, dt=1e-4))
     path = build_fmu(model, tmp_path / "d.fmu", [Unbalance(0.2, 1e-4)], drive=drive)

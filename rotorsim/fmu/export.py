@@ -87,14 +87,14 @@ def model_identifier(path: Path) -> str:
     return ident if not ident[0].isdigit() else "_" + ident
 
 
-def default_buffer(n_observed: int) -> int:
+def default_buffer(n_observed: int, driven: bool = False) -> int:
     """The engine's buffer for ``n_observed`` nodes: DEFAULT_BUFFER samples, fewer when that would exceed
     BUFFER_VALUES values (a snapshot FMU observes every node), at least 1.
 
     >>> default_buffer(2), default_buffer(13), default_buffer(100), default_buffer(1001)
     (64, 64, 10, 1)
     """
-    return max(1, min(DEFAULT_BUFFER, BUFFER_VALUES // buffer_row_width(n_observed)))
+    return max(1, min(DEFAULT_BUFFER, BUFFER_VALUES // buffer_row_width(n_observed, driven)))
 
 
 def _labels(model: Model, nodes, excitations) -> list[str]:
@@ -142,16 +142,18 @@ def build_fmu(model: Model, path, excitations, observe=None, internal_step: floa
         raise FMUInputError(f"ports: nodes must differ, be in [0, {model.rotor.n_nodes}) and not pinned, got {ports}")
     if isinstance(buffer, bool) or not isinstance(buffer, int) or buffer < 0:
         raise FMUInputError(f"buffer: expected an integer >= 0 (samples), got {buffer!r}")
-    if buffer * buffer_row_width(len(nodes)) > resource.MAX_BUFFER_VALUES:
-        raise FMUInputError(f"buffer = {buffer} samples of {buffer_row_width(len(nodes))} values exceeds the "
+    width = buffer_row_width(len(nodes), drive is not None)
+    if buffer * width > resource.MAX_BUFFER_VALUES:
+        raise FMUInputError(f"buffer = {buffer} samples of {width} values exceeds the "
                             f"{resource.MAX_BUFFER_VALUES} values an FMU's buffer may hold")
-    driving = _drive_parameters(model, excitations, ports, buffer, drive, start_speed, external)
+    driving = _drive_parameters(model, excitations, ports, drive, start_speed, external)
     ident = model_identifier(path)
     free = [i for i in range(model.rotor.n_nodes) if model.z_dof(i) is not None]
     table = variables(nodes, model.node_positions[nodes], _labels(model, nodes, excitations), free, driving is not None)
     if driving is not None:
         table[2:2] = drive_fmu.drive_variables(driving)
-    table += port_variables(ports, model.node_positions[ports]) + buffer_variables(nodes.tolist(), buffer)
+    table += port_variables(ports, model.node_positions[ports])
+    table += buffer_variables(nodes.tolist(), buffer, driving is not None)
     fixed = fixed_files(ROTOR_FMU, ident, binary)
     what = "run-up response" if driving is None else f"torque-driven by a {driving.kind} drive"
 
@@ -171,12 +173,12 @@ def build_fmu(model: Model, path, excitations, observe=None, internal_step: floa
     return path
 
 
-def _drive_parameters(model: Model, excitations, ports, buffer: int, drive: Drive | None,
+def _drive_parameters(model: Model, excitations, ports, drive: Drive | None,
                       start_speed: float, external: bool = False) -> drive_fmu.DriveParameters | None:
     """The drive's parameters of a torque-driven FMU (None without a drive), what it refuses refused."""
     if drive is None:
         return None
-    drive_fmu.check_drivable(model, list(excitations), ports, buffer)
+    drive_fmu.check_drivable(model, list(excitations), ports)
     if not (isinstance(start_speed, (int, float)) and start_speed >= 0 and start_speed < float("inf")):
         raise FMUInputError(f"start_speed: expected a speed >= 0 (rad/s), got {start_speed!r}")
     if not external:

@@ -14,7 +14,7 @@ Newmark scheme per communication step of length L, as the numpy engine does:
 the runs are step for step the same (times, speeds, slopes, angles, scheme).
 With the FMU's output buffer one fmi2DoStep spans up to B samples and stops at
 each inside (``c/model_buffer.c``), the same internal steps as one
-communication step a sample; one fmi2GetReal reads the block (:func:`blocks`).
+communication step a sample; one fmi2GetReal reads the block (:mod:`rotorsim.fmu.sampling`).
 
 The FMU carries one force of each kind (unbalance, backward, ratio force).
 
@@ -42,14 +42,14 @@ import numpy as np
 from ..assembly import Model
 from ..drive.engine import DrivenRequest, DrivenResult
 from ..profiles import SpeedProfile
-from ..simulation import Progress, RunInterrupted, RunRequest, RunupResult, progress_stride, result_of
-from . import variables as v
+from ..simulation import Progress, RunInterrupted, RunRequest, RunupResult, result_of
 from .driven import check_driven, run_driven_on
 from .errors import FMUInputError
 from .export import build_fmu, default_buffer, library
 from .parameters import FMUParameters
 from .resource import model_bands, node_dof_map, unpack
-from .slave import RotorSlave, observed_nodes, output_vrs_of, unzipped_resource
+from .sampling import SampledRun
+from .slave import RotorSlave, observed_nodes, unzipped_resource
 
 
 def check_fmu(fmu_path, model: Model, description, nodes) -> None:
@@ -66,100 +66,40 @@ def check_fmu(fmu_path, model: Model, description, nodes) -> None:
                             f"(it observes {observed_nodes(description)})")
 
 
-def blocks(is_sample: np.ndarray, slope: np.ndarray, rows: int, ends=()) -> list[tuple[int, int]]:
-    """The communication steps (a, b) of a run over communication points 0 .. S, each from point a to b.
-
-    A step holds at most ``rows`` samples (points a+1 .. b, all samples); one that ends at a point
-    that is no sample (a breakpoint off the sample grid) goes there alone from the point before it,
-    so the FMU's internal steps are those of single steps (``c/model_buffer.c``); steps also end where
-    the slope changes (the master sets it there) and at ``ends`` (snapshots, progress reports).
-
-    >>> blocks(np.array([1, 1, 1, 0, 1, 1, 1, 1], bool), np.r_[np.zeros(3), np.ones(4)], 2)
-    [(0, 2), (2, 3), (3, 5), (5, 7)]
-    """
-    steps = len(is_sample) - 1
-    off_grid = np.flatnonzero(~is_sample[1:]) + 1
-    changes = np.flatnonzero(slope[1:] != slope[:-1]) + 1
-    forced = np.union1d(np.concatenate([off_grid - 1, off_grid, changes, np.asarray(list(ends), dtype=int)]),
-                        [steps])
-    out, a = [], 0
-    for end in forced[forced > 0].tolist():
-        while a < end:
-            b = min(end, a + rows)
-            out.append((a, b))
-            a = b
-    return out
-
-
 def run_on(slave: RotorSlave, request: RunRequest, progress: Progress | None = None) -> RunupResult:
     """Run ``request`` on an instantiated FMU of its model (reset first, so a slave serves many runs).
 
     With an output buffer (``slave.buffer`` > 0) one fmi2DoStep and one fmi2GetReal carry up to
-    ``slave.buffer`` samples (:func:`blocks`); without one, every sample is a step and a read.
+    ``slave.buffer`` samples (:func:`rotorsim.fmu.sampling.blocks`); without one, every sample is a step and
+    a read.
     """
     if request.initial is not None:
         raise FMUInputError("the FMU starts at rest: a request with an initial state runs on the numpy engine",
                             "initial")
     params = FMUParameters.of(request)
     profile = request.profile
-    t = request.communication_points()
-    samples = request.sample_times()
-    is_sample = np.isin(t, samples)
+    run = SampledRun(slave, request)
+    t = run.t
     speed = profile.speed(t)
     slope = profile.accel((t[:-1] + t[1:]) / 2)
-    n_nodes = request.model.rotor.n_nodes
-    read = slave.reader([v.ANGLE] + output_vrs_of(slave.description, request.nodes))
-    width = len(read.array)
-    raw = np.zeros((len(samples), width))   # angle, x, y per node: one row per sample
-    shape_read = slave.reader(output_vrs_of(slave.description, range(n_nodes))) if request.snapshots else None
-    snap_at = request.snapshot_samples()
-    shapes_t, shapes = [], []
-    steps = len(t) - 1
-    every = progress_stride(steps)
-    rows = slave.buffer
-    block = slave.reader(slave.buffer_vrs(request.nodes, rows)) if rows else None
-    sample_point = np.flatnonzero(is_sample)
-    ends = [int(sample_point[n]) for n in snap_at] + (list(range(every, steps + 1, every)) if progress else [])
-    # Python floats and bools in the loop: numpy scalars cost more per step than the FMU's internal step.
-    times, speeds, slopes, sampled = t.tolist(), speed.tolist(), slope.tolist(), is_sample.tolist()
-    integers = params.integer_values() | ({v.SAMPLE_EVERY: request.sample_every} if rows else {})
+    # Python floats in the loop: numpy scalars cost more per step than the FMU's internal step.
+    speeds, slopes = speed.tolist(), slope.tolist()
     slave.reset()
-    slave.set_parameters(params.real_values(), integers)
-    slave.initialize(0.0, times[-1], speeds[0], slopes[0])
+    slave.set_parameters(params.real_values(), run.integers(params.integer_values()))
+    slave.initialize(0.0, float(t[-1]), speeds[0], slopes[0])
 
-    def snapshot(time: float) -> None:
-        assert shape_read is not None
-        out = shape_read.read()
-        shapes_t.append(time)
-        shapes.append(out[0::2] + 1j * out[1::2])
+    def new_slope(a: int) -> None:
+        if a and slopes[a] != slopes[a - 1]:   # the FMU recomputes its acceleration then
+            slave.set_speed(speeds[a], slopes[a])
 
     def result() -> RunupResult:
-        angle, zrec = raw[:, 0], raw[:, 1::2] + 1j * raw[:, 2::2]
-        kept = min(len(shapes), len(shapes_t))
-        return result_of(request, samples, profile.speed(samples), angle, zrec, shapes_t[:kept], shapes[:kept])
+        shapes_t, shapes = run.kept_shapes()
+        return result_of(request, run.samples, profile.speed(run.samples), run.raw[:, 0], run.z(), shapes_t, shapes)
 
-    n = 0       # samples read
     try:
-        with slave.checked():
-            raw[0] = read.read()
-            if shape_read is not None and 0 in snap_at:
-                snapshot(times[0])
-            n = 1
-            for a, b in blocks(is_sample, slope, max(rows, 1), ends):
-                if a and slopes[a] != slopes[a - 1]:   # the FMU recomputes its acceleration then
-                    slave.set_speed(speeds[a], slopes[a])
-                slave.step(times[a], times[b] - times[a])
-                if sampled[b]:
-                    k = b - a
-                    raw[n:n + k] = block.read_rows(k, width) if block is not None else read.read()
-                    n += k
-                    if shape_read is not None and n - 1 in snap_at:
-                        snapshot(times[b])
-                if progress is not None and b % every == 0:
-                    progress(b, steps)
-            slave.fmu.terminate()
+        run.run(slope, progress, new_slope)
     except KeyboardInterrupt as stop:   # keep the samples read so far (the next run resets the FMU)
-        raise RunInterrupted(result().truncated(n)) from stop
+        raise RunInterrupted(result().truncated(run.count)) from stop
     return result()
 
 
@@ -175,8 +115,8 @@ class FMUEngine:
     fmi2GetReal a sample.
 
     :meth:`run_driven` runs a torque-driven :class:`~rotorsim.drive.engine.DrivenRequest` on a
-    torque-driven FMU of its model and drive (:mod:`rotorsim.fmu.driven`; no output buffer, one
-    fmi2DoStep a sample).
+    torque-driven FMU of its model and drive (:mod:`rotorsim.fmu.driven`), with the same buffer, its rows
+    carrying the spin's columns too.
     """
 
     def __init__(self, buffer: int | None = None) -> None:
@@ -200,7 +140,7 @@ class FMUEngine:
             if self.binary is None:
                 self.binary = library()
             path = Path(self._tmp.name) / f"rotor{len(self._slaves)}.fmu"
-            buffer = 0 if driven is not None else default_buffer(len(nodes)) if self.buffer is None else self.buffer
+            buffer = default_buffer(len(nodes), driven is not None) if self.buffer is None else self.buffer
             build_fmu(request.model, path, request.excitations, observe=nodes, internal_step=request.dt,
                       binary=self.binary, buffer=buffer, drive=None if driven is None else driven.drive,
                       start_speed=float(request.profile.omega[0]) if driven is not None else 0.0)

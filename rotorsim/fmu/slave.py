@@ -142,9 +142,11 @@ class RotorSlave:
     def buffer_vrs(self, nodes, rows: int) -> list[int]:
         """Value references of ``rows`` buffered samples, row after row: angle, then x, y of each node
         (the layout of rotorsim/fmu/variables.py, row 0's from the model description)."""
+        driven = "buffer0_speed" in self.vrs          # a torque-driven FMU's rows end with its spin columns
+        spin = [self.vrs[f"buffer0_{name}"] for name, _, _ in v.DRIVE_BUFFER_COLUMNS] if driven else []
         row = np.array([self.vrs["buffer0_angle"]] + [self.vrs[f"buffer0_{axis}_{i}"] for i in nodes
-                                                       for axis in ("x", "y")])
-        width = v.buffer_row_width(len(self.observed))
+                                                       for axis in ("x", "y")] + spin)
+        width = v.buffer_row_width(len(self.observed), driven)
         return (row[None, :] + width * np.arange(rows)[:, None]).ravel().tolist()
 
     def reader(self, vrs) -> Reader:

@@ -171,14 +171,21 @@ def variables(observed, positions, labels, free_nodes: list[int], driven: bool =
     return out
 
 
-def buffer_row_width(n_observed: int) -> int:
-    """Values per buffered sample: the angle, then x, y of each observed node."""
-    return 1 + 2 * n_observed
+#: A torque-driven FMU's buffered samples end with these (c/model_private.h's DRIVE_BUFFER_COLUMNS).
+DRIVE_BUFFER_COLUMNS = (("speed", "rad/s", "spin speed"), ("spin_acceleration", "rad/s2", "spin acceleration"),
+                        ("motor_torque", "N.m", "the drive's torque"),
+                        ("unbalance_torque", "N.m", "the unbalance's reaction torque on the spin"))
 
 
-def buffer_variables(observed, buffer: int) -> list[Variable]:
-    """``sample_every``, ``samples_in_buffer`` and the buffer's rows (module docstring) for ``observed`` nodes;
-    none when ``buffer`` is 0."""
+def buffer_row_width(n_observed: int, driven: bool = False) -> int:
+    """Values per buffered sample: the angle, then x, y of each observed node (then, ``driven``, the
+    :data:`DRIVE_BUFFER_COLUMNS`)."""
+    return 1 + 2 * n_observed + (len(DRIVE_BUFFER_COLUMNS) if driven else 0)
+
+
+def buffer_variables(observed, buffer: int, driven: bool = False) -> list[Variable]:
+    """``sample_every``, ``samples_in_buffer`` and the buffer's rows (module docstring) for ``observed`` nodes (a
+    torque-driven FMU's with its spin columns); none when ``buffer`` is 0."""
     if not buffer:
         return []
     out = [Variable("sample_every", SAMPLE_EVERY, "Integer", "parameter", None,
@@ -189,7 +196,8 @@ def buffer_variables(observed, buffer: int) -> list[Variable]:
                     "rows buffer0 .. of the samples the last fmi2DoStep passed (the rows after them repeat the "
                     "state at the step's end: angle, x_k, y_k)",
                     discrete=True)]
-    width = buffer_row_width(len(observed))
+    width = buffer_row_width(len(observed), driven)
+    spin = 1 + 2 * len(observed)
     for j in range(buffer):
         at = BUFFER + j * width
         out.append(Variable(f"buffer{j}_angle", at, "Real", "output", "rad",
@@ -198,4 +206,8 @@ def buffer_variables(observed, buffer: int) -> list[Variable]:
             out += [Variable(f"buffer{j}_{axis}_{node}", at + 1 + 2 * k + part, "Real", "output", "m",
                              f"sample {j} of the last fmi2DoStep: displacement {axis} of node {node}", discrete=True)
                     for part, axis in enumerate(("x", "y"))]
+        if driven:
+            out += [Variable(f"buffer{j}_{name}", at + spin + c, "Real", "output", unit,
+                             f"sample {j} of the last fmi2DoStep: {what}", discrete=True)
+                    for c, (name, unit, what) in enumerate(DRIVE_BUFFER_COLUMNS)]
     return out

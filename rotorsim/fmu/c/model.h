@@ -53,7 +53,8 @@
 /* Port k (model_ports.c): fx, fy, x, y, vx, vy at VR_PORTS + 6k + 0 .. 5. */
 #define VR_PORTS 1000000000u
 /* The output buffer (model_buffer.c): sample j holds angle, then x, y of each observed node, at
- * VR_BUFFER + j (1 + 2 n_obs) + 0 .. 2 n_obs. */
+ * VR_BUFFER + j w + 0 .. 2 n_obs, w = 1 + 2 n_obs; a torque-driven rotor's also speed, spin acceleration, motor
+ * torque and unbalance torque at + 2 n_obs + 1 .. 2 n_obs + 4, w = 5 + 2 n_obs. */
 #define VR_BUFFER 2000000000u
 
 /* An fmi2DoStep may take at most this many internal steps. */

@@ -11,7 +11,8 @@
  * time to the next would make (lengths g_n - g_{n-1}, the first from t_c, the last
  * to t_c + H when that is no grid point), so the run is step for step the same
  * (times, speeds, angles).  At each g_n it writes angle, x and y of every observed
- * node into the next row of the buffer (value references VR_BUFFER + row (1 + 2 n_obs)
+ * node (a torque-driven rotor's speed, spin acceleration, motor torque and unbalance torque
+ * after them) into the next row of the buffer (value references VR_BUFFER + row BUFFER_ROW
  * + column); samples_in_buffer is the number of rows written by the last step, rows
  * beyond it hold the state at the step's end (angle, x, y as the outputs angle, x_k, y_k
  * read it: the last sample when the step ends on a sample time), never NaN, which
@@ -33,6 +34,13 @@ static void record(Model *m, int row) {
         const int dof = d->node_dof[d->observed[k]];
         out[1 + 2 * k] = dof < 0 ? 0.0 : m->z[dof].re;
         out[2 + 2 * k] = dof < 0 ? 0.0 : m->z[dof].im;
+    }
+    if (d->drive) {
+        double *spin = out + 1 + 2 * d->n_obs;
+        spin[0] = m->s.speed;
+        spin[1] = m->s.accel;
+        spin[2] = drive_motor_torque(m);
+        spin[3] = drive_unbalance_torque(m);
     }
 }
 

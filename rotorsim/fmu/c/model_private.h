@@ -67,8 +67,10 @@ ROTORSIM_INTERNAL double drive_unbalance_torque(const Model *m);
 
 /* Empty the output buffer (every value NaN, no samples). */
 ROTORSIM_INTERNAL void buffer_clear(Model *m);
-/* Values per buffered sample: the angle, then x, y of each observed node. */
-#define BUFFER_ROW(d) (1 + 2 * (size_t)(d)->n_obs)
+/* Values per buffered sample: the angle, then x, y of each observed node; a torque-driven rotor's rows end with
+ * its speed, spin acceleration, motor torque and unbalance torque (DRIVE_BUFFER_COLUMNS). */
+#define DRIVE_BUFFER_COLUMNS 4
+#define BUFFER_ROW(d) (1 + 2 * (size_t)(d)->n_obs + ((d)->drive ? DRIVE_BUFFER_COLUMNS : 0))
 
 /* 0, or -1 with a message when a parameter of p is out of range for d
  * (the checks of model_check_real and model_check_integer). */

@@ -14,7 +14,6 @@ from rotorsim.cli import main
 from rotorsim.cosim.driven_system import build_driven_system, coupling_error, run_driven_system
 from rotorsim.drive.engine import DrivenEngine, DrivenRequest
 from rotorsim.drive.files import load_drive
-from rotorsim.errors import InputError
 from rotorsim.excitation import Unbalance
 from rotorsim.io import load_rotor
 
@@ -54,10 +53,39 @@ def test_cosim_differs_from_numpy_by_the_predicted_coupling_error(package, steps
     assert np.abs(measured - predicted).max() < 0.6 * np.abs(predicted).max()
 
 
-def test_system_with_drive_refuses_magnetic_bearings(tmp_path):
-    model = assemble(load_rotor("verification/cases/stiff-amb.toml"))
-    with pytest.raises(InputError, match="without magnetic bearings"):
-        build_driven_system(model, tmp_path / "s.ssp", [Unbalance(0.2, 1e-4)], load_drive(STRONG))
+def test_a_drive_and_magnetic_bearing_controllers_in_one_package(tmp_path, capsys):
+    """two-disc-amb.toml driven by a DC motor (30 N m, 500 rad/s) from 250 rad/s through its first critical: the
+    package holds the torque-driven rotor FMU with a port at each AMB, the drive's FMU and the two controller FMUs.
+    The loop analysis chooses its step over 250-500 rad/s (stable, the controllers compensated).  Against the
+    numpy engine on the equivalent rotor (each AMB its spring-damper): the speed within 1.2x the drive coupling's
+    predicted error (measured 0.81x), the orbit's peak within 1 % (+0.25 %) at the same speed within 1e-4
+    (1e-5); and `system --drive` then `cosim --duration` run it from the command line."""
+    from rotorsim.cosim.driven_system import driven_step
+    from rotorsim.timestep import default_dt
+
+    rotor = "verification/cases/two-disc-amb.toml"
+    drive_file = tmp_path / "motor.drive.toml"
+    drive_file.write_text('[drive]\nname = "test motor"\ntype = "dc"\nstall_torque = 30.0\nno_load_speed = 500.0\n')
+    model, drive, unbalance = assemble(load_rotor(rotor)), load_drive(drive_file), [Unbalance(0.25, 1e-4)]
+    H, lead, loop = driven_step(model, default_dt(model, 500.0, 1.0), [250.0, 500.0])
+    assert loop is not None and loop.stable and lead == pytest.approx(1.5 * H)
+    ssp = build_driven_system(model, tmp_path / "s.ssp", unbalance, drive, 250.0, internal_step=H)
+    cosim = run_driven_system(ssp, 0.8, H, lead=lead)
+    numpy = DrivenEngine().run(DrivenRequest.of(model, drive, unbalance, 0.8, H, 250.0))
+    assert np.array_equal(cosim.run.t, numpy.run.t)
+    assert numpy.run.speed.max() > 1.1 * 288.9                   # through the first critical
+    predicted = coupling_error(drive, numpy.inertia, H, numpy.run.t, numpy.run.speed)
+    assert np.abs(cosim.run.speed - numpy.run.speed).max() < 1.2 * np.abs(predicted).max()
+    for k in range(cosim.run.z.shape[1]):
+        a, b = np.abs(cosim.run.z[:, k]), np.abs(numpy.run.z[:, k])
+        assert a.max() == pytest.approx(b.max(), rel=0.01)
+        assert cosim.run.speed[np.argmax(a)] == pytest.approx(numpy.run.speed[np.argmax(b)], rel=1e-4)
+    package = tmp_path / "cli.ssp"
+    assert main(["system", rotor, "--drive", str(drive_file), "--from", "250", "-o", str(package), "--json"]) == 0
+    capsys.readouterr()
+    assert main(["cosim", str(package), "--duration", "0.2", "--no-log", "--json"]) == 0
+    doc = json.loads(capsys.readouterr().out)
+    assert doc["engine"] == "cosim" and doc["cosim"]["loop"]["stable"] and doc["cosim"]["lead"] > 0
 
 
 def test_system_and_cosim_commands(tmp_path, capsys):

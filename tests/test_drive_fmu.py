@@ -191,7 +191,7 @@ def test_the_spin_state_is_saved_restored_and_serialized(tmp_path):
 
 
 def test_refusals(tmp_path):
-    """A rotor on bearings, a force other than an unbalance, ports: refused at export with one line.
+    """A rotor on bearings, a force other than an unbalance: refused at export with one line.
     The FMU refuses a speed or backward force set on it, a torque derivative and a drive file of another version."""
     model = assemble(stepped())
     drive = Drive(DCMotor(2.0, 900.0))
@@ -200,8 +200,6 @@ def test_refusals(tmp_path):
         build_fmu(bearings, tmp_path / "b.fmu", [Unbalance(bearings.rotor.discs[0].at, 1e-4)], drive=drive)
     with pytest.raises(FMUInputError, match="unbalance only.*BackwardForce"):
         build_fmu(model, tmp_path / "b.fmu", [BackwardForce(0.2, 1.0)], drive=drive)
-    with pytest.raises(FMUInputError, match="no ports"):
-        build_fmu(model, tmp_path / "b.fmu", [Unbalance(0.2, 1e-4)], ports=[2], drive=drive)
     with FMUEngine() as engine, pytest.raises(FMUInputError, match="without bearings"):
         engine.run_driven(DrivenRequest.of(bearings, drive, [], duration=0.01, dt=1e-4))
     path = build_fmu(model, tmp_path / "d.fmu", [Unbalance(0.2, 1e-4)], drive=drive)

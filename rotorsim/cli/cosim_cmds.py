@@ -144,14 +144,16 @@ def _driven_system(args, model, excitation, node: int, step: float, out) -> int:
     except DriveError as err:
         raise UsageError(f"{args.drive}: drive: {err}") from None
     at = float(model.node_positions[node])
+    ambs = [float(model.node_positions[n]) for n, _ in amb_supports(model)]
     doc = {"rotor": model.rotor.name, "ssp": str(out), "drive": drive.name, "drive_type": drive.kind,
-           "start_speed": start, "node_at": at, "internal_step": step}
+           "start_speed": start, "node_at": at, "internal_step": step, "ambs_at": ambs}
     if args.json:
         print_json(doc)
         return 0
+    controllers = f", and {len(ambs)} AMB controller FMUs at its ports" if ambs else ""
     print(f"{model.rotor.name}: torque-driven system written to {out} (the rotor FMU, its speed an output and its "
-          f"torque an input, and the {drive.kind} drive's FMU; internal step {step:.3g} s); run it with "
-          f"`rotorsim cosim {out} --duration T`")
+          f"torque an input, and the {drive.kind} drive's FMU{controllers}; internal step {step:.3g} s); run it "
+          f"with `rotorsim cosim {out} --duration T`")
     return 0
 
 
@@ -215,8 +217,8 @@ def _run_driven_package(args, info) -> int:
         raise UsageError(f"--communication-step must be > 0 and at most --duration ({args.duration:g} s), got "
                          f"{args.communication_step!r}")
     if args.no_compensation:
-        raise UsageError("--no-compensation: a torque-driven package has no controllers to compensate")
-    H = step_nanoseconds(system.internal_step if args.communication_step is None else args.communication_step) * 1e-9
+        raise UsageError("--no-compensation: the controllers of a torque-driven package are always compensated")
+    H = None if args.communication_step is None else step_nanoseconds(args.communication_step) * 1e-9
     run_args = argparse.Namespace(**{**vars(args), "start": system.start_speed}, rotor=args.ssp, scheme=model.scheme,
                                   engine="cosim", excitation="unbalance", amplitude=excitation.me, drive=args.ssp,
                                   dt=system.internal_step, allow_coarse_step=True, capture_band=None,

@@ -86,7 +86,13 @@ def run_driven(args, model, excitation, node: int, drive, package=None, communic
     if engine in ("fmu", "cosim") and model.bearings:
         raise UsageError(f"--engine {engine}: the torque-driven FMU takes a rotor without bearings; this one has "
                          "bearings: use --engine python")
-    H = communication_step or dt
+    H, lead, loop = dt, 0.0, None
+    if engine == "cosim":          # with AMBs the loop analysis chooses the step, over the run's speeds
+        from ..cosim.driven_system import driven_step
+        try:
+            H, lead, loop = driven_step(model, dt, [start_speed, top], given=communication_step)
+        except InputError as err:
+            raise UsageError(f"{args.rotor}: {err}") from None
     criticals = forward_criticals(model)
     predicted = stationary(model, drive, [excitation], criticals, start_speed)
     start = time.perf_counter()
@@ -99,7 +105,7 @@ def run_driven(args, model, excitation, node: int, drive, package=None, communic
         label = f"{drive.name} ({drive.kind}) from {speed_text(start_speed, unit)}"
         try:
             with ProgressBar("run-up") as bar:
-                result = _run(engine, driven, bar.update, package, H)
+                result = _run(engine, driven, bar.update, package, H, lead)
         except RunInterrupted as stop:
             kept = _save(logs, out, label, stop.result, None)
             if kept:
@@ -127,7 +133,8 @@ def run_driven(args, model, excitation, node: int, drive, package=None, communic
            "figures": [str(f) for f in logs.figures],
            "drive": drive_doc(drive, result, verdict, start_speed, criticals, predicted)}
     if engine == "cosim":
-        doc["cosim"] = cosim_doc(drive, result, H)
+        doc["cosim"] = {**cosim_doc(drive, result, H), "lead": lead,
+                        "loop": None if loop is None else loop.as_dict()}
     if args.json:
         print_json(with_units(doc, unit, DRIVE_SPEED_KEYS))
         return 0
@@ -139,6 +146,12 @@ def run_driven(args, model, excitation, node: int, drive, package=None, communic
         print(f"  co-simulated with the drive's FMU in libcosim, communication step {H:.3g} s: the torque the rotor "
               f"gets is of a speed {c['delay_steps']:g} steps old; predicted coupling error up to "
               f"{speed_text(c['predicted_speed_error'], unit, 4)} in speed")
+        if loop is not None:
+            worst = loop.worst
+            print(f"  with the AMB controllers as FMUs: the loop {'stable' if loop.stable else 'UNSTABLE'} over "
+                  f"{speed_text(min(a.speed for a in loop.analyses), unit)} to "
+                  f"{speed_text(max(a.speed for a in loop.analyses), unit)} (spectral radius "
+                  f"{worst.spectral_radius:.6f}), the controllers' lead {lead:.3g} s")
     for line in verdict_lines(doc["drive"], unit):
         print(f"  {line}")
     print(f"  peak |z| = {a_pk:.4g} m at spin speed {speed_text(w_pk, unit, 2)} (t = {t_pk:.3f} s)")
@@ -175,19 +188,21 @@ def forward_criticals(model) -> np.ndarray:
         return np.zeros(0)
 
 
-def _run(engine: str, driven: DrivenRequest, progress, package=None, communication_step: float = 0.0) -> DrivenResult:
-    """The run on the numpy engine, through the torque-driven FMU, or co-simulated with the drive's FMU in libcosim
-    (``package``, or one built for the run, at ``communication_step``)."""
+def _run(engine: str, driven: DrivenRequest, progress, package=None, communication_step: float = 0.0,
+         lead: float = 0.0) -> DrivenResult:
+    """The run on the numpy engine, through the torque-driven FMU, or co-simulated with the drive's FMU (and any AMB
+    controllers' FMUs, ``lead`` their compensation) in libcosim (``package``, or one built for the run, at
+    ``communication_step``)."""
     if engine == "python":
         return DrivenEngine().run(driven, progress)
     if engine == "cosim":
-        return _cosim(driven, progress, package, communication_step)
+        return _cosim(driven, progress, package, communication_step, lead)
     from ..fmu.master import FMUEngine
     with FMUEngine() as fmu:
         return fmu.run_driven(driven, progress)
 
 
-def _cosim(driven: DrivenRequest, progress, package, communication_step: float) -> DrivenResult:
+def _cosim(driven: DrivenRequest, progress, package, communication_step: float, lead: float) -> DrivenResult:
     import tempfile
     from pathlib import Path
 
@@ -196,12 +211,12 @@ def _cosim(driven: DrivenRequest, progress, package, communication_step: float) 
     request = driven.request
     duration = request.profile.duration
     if package is not None:
-        return run_driven_system(package, duration, communication_step, progress)
+        return run_driven_system(package, duration, communication_step, progress, lead)
     with tempfile.TemporaryDirectory(prefix="rotorsim-drive-") as tmp:
         ssp = build_driven_system(request.model, Path(tmp) / "driven.ssp", request.excitations, driven.drive,
                                   float(request.profile.omega[0]), observe=request.nodes.tolist(),
                                   internal_step=request.dt)
-        return run_driven_system(ssp, duration, communication_step, progress)
+        return run_driven_system(ssp, duration, communication_step, progress, lead)
 
 
 def cosim_doc(drive, result, communication_step: float) -> dict:

@@ -7,6 +7,11 @@ curve zero, ``inertia`` the rotor's and the motor's J, the spin driven by its in
     rotor.speed  ->  motor.speed
     motor.torque ->  rotor.torque
 
+and, for a rotor on magnetic bearings, the rotor FMU has a port at each AMB and each AMB is its controller FMU
+``amb<k>``, connected as :mod:`rotorsim.cosim.system` connects them: the drive and the controllers in one package.
+Its communication step is then the loop analysis' (:func:`driven_step`), over the run's start speed and the
+drive's top speed.
+
 ``resources/rotorsim.json`` holds the rotor (as in :mod:`rotorsim.cosim.system`) and, under
 ``notes["drive"]``, the drive file and the start speed.
 
@@ -31,6 +36,7 @@ from pathlib import Path
 
 import numpy as np
 
+from ..amb_sampled import digital_ambs
 from ..assembly import Model
 from ..drive.curves import Drive, TableCurve
 from ..drive.engine import DrivenResult
@@ -42,11 +48,14 @@ from ..fmu.parameters import default_internal_step
 from ..io import rotor_to_toml
 from ..polar_inertia import polar_inertia
 from ..simulation import RunInterrupted, default_nodes, progress_stride
+from .digital import digital_choice
 from .engine import NANOSECONDS, CosimError, CosimRun, step_nanoseconds
+from .loop import COMPENSATION, LoopSearch, StepChoice, run_choice, run_speeds
 from .motor_fmu import build_motor_fmu
-from .ports import amb_supports
+from .ports import amb_supports, without_ambs
 from .ssp import Component, Connection, write_ssp
-from .system import META, ROTOR, read_system
+from .system import META, ROTOR, amb_components, read_system
+from .system import connections as amb_connections
 
 MOTOR = "motor"
 #: The mean delay of the speed the rotor's torque belongs to, and of the time, in communication steps.
@@ -58,28 +67,29 @@ def connections() -> list[Connection]:
 
 
 def build_driven_system(model: Model, path, excitations, drive: Drive, start_speed: float = 0.0, observe=None,
-                        internal_step: float | None = None, binaries: tuple[bytes | None, bytes | None] = (None, None)
-                        ) -> Path:
-    """Write the package of ``model`` driven by ``drive`` from ``start_speed`` (module docstring), atomically."""
-    if amb_supports(model):
-        raise InputError("a torque-driven system takes a rotor without magnetic bearings (the torque-driven FMU "
-                         "has no ports yet)", "drive")
+                        internal_step: float | None = None,
+                        binaries: tuple[bytes | None, bytes | None, bytes | None] = (None, None, None)) -> Path:
+    """Write the package of ``model`` driven by ``drive`` from ``start_speed`` (module docstring), atomically;
+    ``binaries``: the rotor's, the drive's and the AMB controllers' compiled libraries, when the caller keeps them."""
     drive.check_start(float(start_speed))
     step = default_internal_step(model) if internal_step is None else internal_step
     observed = sorted({int(i) for i in observe}) if observe is not None else default_nodes(model, excitations)
     # The rotor's own curve gives nothing: its spin takes the motor FMU's torque, on the whole J.
     external = Drive(TableCurve((0.0, 1.0), (0.0, 0.0)), inertia=drive.inertia, name="external")
+    free, ports = without_ambs(model)
     with tempfile.TemporaryDirectory(prefix="rotorsim-ssp-") as tmp:
-        rotor = build_fmu(model, Path(tmp) / "rotor.fmu", excitations, observe=observed, internal_step=step,
-                          binary=binaries[0], drive=external, start_speed=float(start_speed), external=True)
+        rotor = build_fmu(free, Path(tmp) / "rotor.fmu", excitations, observe=observed, internal_step=step,
+                          binary=binaries[0], drive=external, start_speed=float(start_speed), external=True,
+                          ports=ports)
         motor = build_motor_fmu(Path(tmp) / "motor.fmu", drive, binary=binaries[1])
+        ambs = amb_components(model, Path(tmp), binaries[2])
         unbalance = list(excitations)[0]          # the torque-driven FMU carries one (checked by build_fmu)
         notes = {"drive": drive_to_dict(drive), "start_speed": float(start_speed), "excitation": "unbalance",
                  "amplitude": unbalance.me, "at": unbalance.at}
         meta = {"rotor_toml": rotor_to_toml(model.rotor), "scheme": model.scheme, "observed": observed,
-                "internal_step": step, "ports": [], "notes": notes}
-        return write_ssp(path, model.rotor.name, [Component(ROTOR, rotor), Component(MOTOR, motor)], connections(),
-                         extra={META: json.dumps(meta, indent=1).encode()})
+                "internal_step": step, "ports": ports, "notes": notes}
+        return write_ssp(path, model.rotor.name, [Component(ROTOR, rotor), Component(MOTOR, motor), *ambs],
+                         connections() + amb_connections(len(ports)), extra={META: json.dumps(meta, indent=1).encode()})
 
 
 @dataclass(frozen=True)
@@ -108,14 +118,38 @@ def read_driven_system(path) -> DrivenSystem:
                         info.observed, info.internal_step, Unbalance(float(notes["at"]), float(notes["amplitude"])))
 
 
-def run_driven_system(ssp, duration: float, communication_step: float, progress=None) -> DrivenResult:
+def driven_step(model: Model, internal_step: float, speeds, lead_steps: float = COMPENSATION,
+                given: float | None = None) -> tuple[float, float, StepChoice | None]:
+    """The communication step of a driven package run over ``speeds`` (its start and its drive's top speed), the
+    AMB controllers' lead (s) and the loop analysed there: without AMBs ``given`` or the rotor's internal step, no
+    loop; with continuous ones the largest step from the internal step down that is stable and accurate
+    (:func:`rotorsim.cosim.loop.run_choice`); with digital ones :func:`rotorsim.cosim.digital.digital_choice`.
+    A ``given`` step is analysed, not changed."""
+    if not amb_supports(model):
+        return (internal_step if given is None else given), 0.0, None
+    if digital_ambs(model):
+        choice = digital_choice(model, internal_step, speeds, lead_steps, step=given)
+    elif given is not None:
+        choice = LoopSearch(model, internal_step, run_speeds(speeds)[0], lead_steps=lead_steps).at(given)
+    else:
+        choice = run_choice(model, internal_step, speeds, lead_steps, start=internal_step)
+    H = step_nanoseconds(choice.step) / NANOSECONDS
+    return H, lead_steps * H, choice
+
+
+def run_driven_system(ssp, duration: float, communication_step: float, progress=None,
+                      lead: float = 0.0) -> DrivenResult:
     """Run a driven package in libcosim for ``duration`` s, sampled at every communication point (H rounded down
-    to whole nanoseconds).  Its energy is not integrated: the result has no energy checkpoints."""
+    to whole nanoseconds), its AMB controllers (if any) extrapolating their input by ``lead`` (s; the loop's
+    delay compensation, :func:`driven_step`).  Its energy is not integrated: the result has no energy
+    checkpoints."""
     system = read_driven_system(ssp)
     step_ns = step_nanoseconds(communication_step)
     H = step_ns / NANOSECONDS
     steps = int(math.ceil(duration / H - 1e-9))
     run = CosimRun(Path(ssp), step_ns, steps)
+    if lead and amb_supports(system.model):
+        run.set_lead(lead)
     motor_index = run.index[MOTOR]
     motor_vr = {v.name.decode(): v.reference for v in run.execution.slave_variables(motor_index)}
     rotor_names = ["speed", "angle", "unbalance_torque", "spin_acceleration"] + \

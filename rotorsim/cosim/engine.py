@@ -82,7 +82,7 @@ class CosimRun:
     def set_lead(self, lead: float) -> None:
         """Every AMB controller's ``lead`` (s), before the run starts (its initial value)."""
         for name, index in self.index.items():
-            if name != ROTOR:
+            if name.startswith("amb"):          # rotorsim.cosim.system.amb_name: the controllers, not a drive
                 vr = {v.name.decode(): v.reference for v in self.execution.slave_variables(index)}["lead"]
                 if not self.execution.real_initial_value(index, vr, lead):
                     raise CosimError(f"{name}.lead: libcosim cannot set it to {lead!r}: {_last_error()}")

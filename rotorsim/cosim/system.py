@@ -52,6 +52,16 @@ def connections(n_ambs: int) -> list[Connection]:
     return out
 
 
+def amb_components(model: Model, folder: Path, binary: bytes | None = None) -> list[Component]:
+    """One controller FMU per AMB of ``model`` (``amb<k>``, left to right), written into ``folder``."""
+    out = []
+    for k, (_, s) in enumerate(amb_supports(model)):
+        fmu = build_amb_fmu(folder / f"{amb_name(k)}.fmu", s.kp, s.kd, s.ks, binary=binary,
+                            sample_period=s.sample_period, lowpass=s.lowpass)
+        out.append(Component(amb_name(k), fmu))
+    return out
+
+
 def build_system(model: Model, path, excitations, observe=None, internal_step: float | None = None,
                  binaries: tuple[bytes | None, bytes | None] = (None, None), notes: dict | None = None) -> Path:
     """Write the SSP package of ``model``'s rotor with its AMBs as controller FMUs (atomically).
@@ -70,10 +80,7 @@ def build_system(model: Model, path, excitations, observe=None, internal_step: f
     with tempfile.TemporaryDirectory(prefix="rotorsim-ssp-") as tmp:
         comps = [Component(ROTOR, build_fmu(free, Path(tmp) / "rotor.fmu", excitations, observe=observed,
                                             internal_step=step, binary=binaries[0], ports=nodes))]
-        for k, (_, s) in enumerate(amb_supports(model)):
-            fmu = build_amb_fmu(Path(tmp) / f"{amb_name(k)}.fmu", s.kp, s.kd, s.ks, binary=binaries[1],
-                                sample_period=s.sample_period, lowpass=s.lowpass)
-            comps.append(Component(amb_name(k), fmu))
+        comps += amb_components(model, Path(tmp), binaries[1])
         meta = {"rotor_toml": rotor_to_toml(model.rotor), "scheme": model.scheme, "observed": observed,
                 "internal_step": step, "ports": nodes, "notes": notes or {}}
         return write_ssp(path, model.rotor.name, comps, connections(len(nodes)),

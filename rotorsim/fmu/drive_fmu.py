@@ -9,8 +9,9 @@ parameters: the curve's (dc: ``stall_torque``, ``no_load_speed``; induction: ``b
 ``synchronous_speed``, ``breakdown_slip``; a table's points are in the resource), ``load_torque``, ``drag``,
 ``inertia`` (the TOTAL polar inertia J: the rotor's J_p and the motor's), ``ramp``, ``start_supply`` and
 ``start_speed`` W0.  The Integer parameter ``drive_curve`` (1 dc, 2 table, 3 induction) says which curve it
-is and cannot be changed.  Only the complex path: a rotor on bearings, ports and forces other than one
-unbalance are refused at export (:func:`check_drivable`).  Its output buffer's rows end with the spin's
+is and cannot be changed.  Only the complex path: a rotor on bearings and forces other than one unbalance
+are refused at export (:func:`check_drivable`).  Ports (``ports=``) take a magnetic bearing's forces as the
+prescribed-speed FMU's do.  Its output buffer's rows end with the spin's
 columns (rotorsim.fmu.variables.DRIVE_BUFFER_COLUMNS).  Without the file the FMU is the
 prescribed-speed one, unchanged.
 
@@ -137,7 +138,7 @@ def drive_variables(params: DriveParameters) -> list[Variable]:
     return out
 
 
-def check_drivable(model: Model, excitations, ports) -> None:
+def check_drivable(model: Model, excitations) -> None:
     """Refuse what a torque-driven FMU does not take (one line, naming it)."""
     if model.bearings:
         raise FMUInputError("a torque-driven FMU needs a rotor without bearings (the complex path); this rotor has "
@@ -149,8 +150,6 @@ def check_drivable(model: Model, excitations, ports) -> None:
     if len(excitations) > 1:
         raise FMUInputError(f"a torque-driven FMU carries one unbalance, got {len(excitations)}: run several with "
                             "rotorsim's python engine", "excitation")
-    if len(ports):
-        raise FMUInputError("a torque-driven FMU has no ports yet", "ports")
 
 
 def table_pieces(curve: TableCurve) -> tuple[np.ndarray, np.ndarray]:

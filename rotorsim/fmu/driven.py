@@ -37,7 +37,7 @@ SPIN_VRS = (v.SPEED, v.SPIN_ACCELERATION, v.MOTOR_TORQUE, v.UNBALANCE_TORQUE)
 def check_driven(driven: DrivenRequest) -> None:
     """What the torque-driven FMU does not run (one line; rotorsim.fmu.drive_fmu.check_drivable)."""
     request = driven.request
-    check_drivable(request.model, request.excitations, ())
+    check_drivable(request.model, request.excitations)
     if request.initial is not None:
         raise FMUInputError("the FMU starts at rest: a request with an initial state runs on the numpy engine",
                             "initial")

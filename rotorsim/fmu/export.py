@@ -146,7 +146,7 @@ def build_fmu(model: Model, path, excitations, observe=None, internal_step: floa
     if buffer * width > resource.MAX_BUFFER_VALUES:
         raise FMUInputError(f"buffer = {buffer} samples of {width} values exceeds the "
                             f"{resource.MAX_BUFFER_VALUES} values an FMU's buffer may hold")
-    driving = _drive_parameters(model, excitations, ports, drive, start_speed, external)
+    driving = _drive_parameters(model, excitations, drive, start_speed, external)
     ident = model_identifier(path)
     free = [i for i in range(model.rotor.n_nodes) if model.z_dof(i) is not None]
     table = variables(nodes, model.node_positions[nodes], _labels(model, nodes, excitations), free, driving is not None)
@@ -173,12 +173,12 @@ def build_fmu(model: Model, path, excitations, observe=None, internal_step: floa
     return path
 
 
-def _drive_parameters(model: Model, excitations, ports, drive: Drive | None,
+def _drive_parameters(model: Model, excitations, drive: Drive | None,
                       start_speed: float, external: bool = False) -> drive_fmu.DriveParameters | None:
     """The drive's parameters of a torque-driven FMU (None without a drive), what it refuses refused."""
     if drive is None:
         return None
-    drive_fmu.check_drivable(model, list(excitations), ports)
+    drive_fmu.check_drivable(model, list(excitations))
     if not (isinstance(start_speed, (int, float)) and start_speed >= 0 and start_speed < float("inf")):
         raise FMUInputError(f"start_speed: expected a speed >= 0 (rad/s), got {start_speed!r}")
     if not external:

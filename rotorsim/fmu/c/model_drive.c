@@ -23,9 +23,11 @@
  * The start (h = 0) is linear in (a, alpha) and solved exactly: M [a0, a1] = [f - C v - K z +
  * j W G v, (j/2) G z - j u e_d], alpha = (T - Im(conj(u) a0_d) + (1/2) Im(gz^H a0) - g Re(u)) /
  * (J + Im(conj(u) a1_d) - (1/2) Im(gz^H a1)), a = a0 + alpha a1.  It is taken when the FMU leaves
- * initialization and again whenever the torque input differs from the one a and alpha were
- * computed for (a jump of the input: the ports' rule, model_ports.c).  The supply ramp's time is
- * the time since the experiment's start.
+ * initialization and again whenever the torque input or a port's force differs from the one a and
+ * alpha were computed for (a jump of the input: the ports' rule, model_ports.c).  The ports' forces
+ * (a magnetic bearing's, through the master) add to f on their nodes, following their derivatives
+ * within a communication step; they are radial and put no torque on the spin.  The supply ramp's
+ * time is the time since the experiment's start.
  */
 #include <math.h>
 #include <stdio.h>
@@ -180,6 +182,7 @@ int drive_start(Model *m) {
         m->w[i].im = W * m->v[i].im;
     }
     step_rhs(m, W, 0.0, m->s.angle);                 /* f - C v - K z + j W G v, f with W^2 u */
+    port_forces_add(m, 0.0);
     band_product(m, m->d->G, m->z, m->gz);
     for (int i = 0; i < n; i++) {                     /* (j/2) G z */
         m->rhs2[i].re = -0.5 * m->gz[i].im;
@@ -200,12 +203,13 @@ int drive_start(Model *m) {
     }
     m->s.accel = alpha;
     m->s.a_torque = m->s.torque;
+    ports_mark(m);
     m->s.started = 1;
     return 0;
 }
 
-/* One step of h ending at t1 (since the start). */
-static int driven_step(Model *m, double h, double t1) {
+/* One step of h ending at t1 (since the start), tau after the communication step's start. */
+static int driven_step(Model *m, double h, double t1, double tau) {
     const int n = m->d->n_dof;
     const RotorParams *p = &m->s.p;
     const double q = h * h / 4, hh = h / 2, al = m->s.accel;
@@ -221,6 +225,7 @@ static int driven_step(Model *m, double h, double t1) {
     int dof;
     const cplx u = unbalance_at(m, pp, &dof);
     driven_rhs(m, wp, al, h, u, dof);
+    port_forces_add(m, tau);
     const cplx force = {wp * wp, -al};                 /* the unbalance force per u, and its alpha-derivative */
     const cplx dforce = {h * wp - 0.25 * h * h * force.im, -1.0 + 0.25 * h * h * force.re};
     const cplx du = cmul(u, dforce);
@@ -257,17 +262,19 @@ static int finite_state(const Model *m) {
 }
 
 int drive_advance(Model *m, double tc, double H, long steps, double h, char *msg, size_t len) {
-    if ((!m->s.started || m->s.torque != m->s.a_torque) && drive_start(m)) {
+    if ((!m->s.started || m->s.torque != m->s.a_torque || ports_changed(m)) && drive_start(m)) {
         snprintf(msg, len, "the mass matrix is singular (zero pivot)");
         return -1;
     }
     for (long k = 1; k <= steps; k++) {
-        const double t1 = tc + (k == steps ? H : (double)k * h);
-        if (driven_step(m, h, t1 - m->s.origin)) {
+        const double tau = k == steps ? H : (double)k * h, t1 = tc + tau;
+        if (driven_step(m, h, t1 - m->s.origin, tau)) {
             snprintf(msg, len, "singular step matrix (zero pivot) at t = %.17g", t1);
             return -1;
         }
     }
+    ports_end_step(m, H);
+    ports_mark(m);                    /* a1 is the equation's at the step's end */
     m->s.time = tc + H;
     if (!finite_state(m)) {
         snprintf(msg, len, "the torque-driven state is no longer finite at t = %.17g", m->s.time);

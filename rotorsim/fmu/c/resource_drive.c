@@ -115,8 +115,8 @@ int drive_data_read(const char *path, RotorData *d, char *msg, size_t len) {
     if (status) return -1;
     if (d->drive->curve == DRIVE_TABLE && !table_ok(d->drive))
         return refuse(msg, len, path, "the table's speeds do not increase strictly or a value is not finite");
-    if (d->n_bearings || d->n_ports)
-        return refuse(msg, len, path, "a torque-driven rotor takes no bearings and no ports (rotor.bin has them)");
+    if (d->n_bearings)
+        return refuse(msg, len, path, "a torque-driven rotor takes no bearings (rotor.bin has them)");
     if ((uint64_t)d->buffer * BUFFER_ROW(d) > ROTOR_MAX_BUFFER_VALUES)
         return refuse(msg, len, path, "the output buffer's rows with the drive's columns exceed the values a "
                       "buffer may hold");

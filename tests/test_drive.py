@@ -245,10 +245,11 @@ def test_drive_file_errors(tmp_path, text, message):
 
 def test_runup_with_weak_and_strong_drives(tmp_path, capsys):
     """The worked example of docs/torque-drive.md: the weak motor is captured below the first critical, the strong
-    one passes it; the JSON's drive block, the CSV's drive columns, the log's drive series."""
+    one passes it; the JSON's drive block (the weak run on the python engine, which integrates the energy balance),
+    the CSV's drive columns, the log's drive series (the strong run on the default engine, the FMU)."""
     out = tmp_path / "weak.csv"
     args = [ROTOR, "--duration", "40", "--amplitude", "0.01", "--dt", "4e-4", "--json"]
-    assert main(["runup", *args, "--drive", WEAK, "--out", str(out), "--no-log"]) == 0
+    assert main(["runup", *args, "--drive", WEAK, "--out", str(out), "--no-log", "--engine", "python"]) == 0
     weak = json.loads(capsys.readouterr().out)["drive"]
     assert weak["captured"] and weak["time_to_pass"] is None and weak["energy_balance_error"] < 1e-3
     assert weak["captured_near"] == pytest.approx(weak["critical_speeds"][0])
@@ -259,7 +260,9 @@ def test_runup_with_weak_and_strong_drives(tmp_path, capsys):
     assert header.endswith("motor_torque,supply,accel,unbalance_torque")
     log = tmp_path / "strong.rrd"
     assert main(["runup", *args, "--drive", STRONG, "--log", str(log), "--units", "rpm"]) == 0
-    strong = json.loads(capsys.readouterr().out)["drive"]
+    doc = json.loads(capsys.readouterr().out)
+    strong = doc["drive"]
+    assert doc["engine"] == "fmu" and strong["energy_balance_error"] is None
     assert not strong["captured"] and strong["time_to_pass"] > 0
     assert strong["final_speed"] > 1.3 * strong["critical_speeds"][0]
     assert strong["final_speed_rpm"] == pytest.approx(strong["final_speed"] * 30 / math.pi)
@@ -313,7 +316,12 @@ def test_runup_drive_from_above_the_critical(capsys):
 
 
 def test_runup_drive_engines_on_bearings(capsys):
-    """Only the numpy engine steps a torque-driven rotor on bearings; the FMU engines say so."""
+    """Only the numpy engine steps a torque-driven rotor on bearings: by default it does (a note says why); the FMU
+    engines, asked for, say so."""
+    assert main(["runup", "verification/cases/two-disc-anisotropic.toml", "--drive", WEAK, "--duration", "0.01",
+                 "--no-log", "--json"]) == 0
+    captured = capsys.readouterr()
+    assert json.loads(captured.out)["engine"] == "python" and "runs on the python engine" in captured.err
     for engine in ("fmu", "cosim"):
         assert main(["runup", "verification/cases/two-disc-anisotropic.toml", "--drive", WEAK, "--duration", "0.01",
                      "--no-log", "--engine", engine]) == 2

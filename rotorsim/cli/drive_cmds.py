@@ -26,6 +26,7 @@ from ..simulation import SPARSE_SAMPLES, RunInterrupted
 from ..synchronous import all_critical_speeds
 from ..timestep import StepError, check_step, default_dt, speed_limit
 from .common import UsageError, model_doc, print_json, writable_target
+from .messages import note
 from .progress import ProgressBar
 from .runlogs import Session
 from .units_args import speed_text, unit_of, with_units
@@ -37,7 +38,19 @@ DRIVE_SPEED_KEYS = ("start_speed", "final_speed", "top_speed", "captured_near", 
 #: Forward critical speeds the verdict looks at.
 MODES = 4
 #: The engines of a torque-driven run; the first is the default (the only one with the energy balance).
-DRIVEN_ENGINES = ("python", "fmu", "cosim")
+DRIVEN_ENGINES = ("fmu", "python", "cosim")   # the first is the default, where it runs the rotor
+
+
+def driven_engine(args, model) -> str:
+    """--engine, or by default the torque-driven FMU (as for prescribed run-ups), except on a rotor with bearings,
+    which only the python engine drives (a note says so)."""
+    if args.engine is not None:
+        return args.engine
+    if model.bearings:
+        note(args, "a torque-driven rotor on bearings runs on the python engine (the torque-driven FMU takes no "
+                   "bearings)")
+        return "python"
+    return DRIVEN_ENGINES[0]
 
 
 def check_driven_args(args) -> None:
@@ -82,7 +95,7 @@ def run_driven(args, model, excitation, node: int, drive, package=None, communic
         except StepError as err:
             raise UsageError(f"--dt: {err.detail}; --allow-coarse-step runs it anyway") from None
     out = writable_target("--out", args.out, (".csv", ".npz")) if args.out else None
-    engine = args.engine = args.engine or DRIVEN_ENGINES[0]
+    engine = args.engine = driven_engine(args, model)
     if engine in ("fmu", "cosim") and model.bearings:
         raise UsageError(f"--engine {engine}: the torque-driven FMU takes a rotor without bearings; this one has "
                          "bearings: use --engine python")

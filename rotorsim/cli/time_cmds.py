@@ -82,7 +82,7 @@ def register(sub) -> None:
     p.add_argument("--dt", type=positive_float, help="time step (s; default: omega h = 0.03 at the top speed)")
     _add_coarse_arg(p)
     p.add_argument("--engine", choices=ENGINES,
-                   help=f"simulator (default: {ENGINES[0]}; with --drive python, or fmu, or cosim)")
+                   help=f"simulator (default: {ENGINES[0]}; with --drive also, except on bearings: python)")
     p.add_argument("--drive", metavar="DRIVE.toml",
                    help="torque-driven: the drive's torque-speed curve drives the spin for --duration T from "
                         "--from W0 (default 0); docs/torque-drive.md")
@@ -214,7 +214,7 @@ def run_runup(args) -> int:
         check_driven_args(args)
         drive = load_drive(args.drive)
         args.drive_top = drive.curve.top_speed()      # journal supports are tabulated up to it (command_range)
-        model = load_model(args)
+        model = continuous_model(load_model(args), args.engine or "fmu")
         excitation, node = excitation_from_args(args, model)
         return run_driven(args, model, excitation, node, drive)
     if args.capture_band is not None or args.capture_time is not None:

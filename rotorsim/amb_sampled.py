@@ -30,7 +30,6 @@ engine that does not sample the controllers (numpy, the rotor FMU alone) runs :f
 """
 from __future__ import annotations
 
-import math
 import warnings
 from dataclasses import dataclass, replace
 
@@ -40,7 +39,7 @@ import scipy.sparse as sp
 
 from .assembly import Model
 from .cosim.loop import LoopMode, matched_modes
-from .cosim.ports import amb_supports
+from .cosim.ports import amb_supports, force_columns
 from .errors import InputError, RotorWarning
 from .modal import DampedMode, log_decrement, modal
 from .model import Rotor, Support
@@ -119,40 +118,33 @@ def _plant(model: Model) -> tuple[Model, list[int]]:
         dofs
 
 
-@dataclass(frozen=True, eq=False)
 class Plant:
-    """The rotor between samples at one spin speed: X' = A X + B y (X = (x, x'), x = z or [z; conj z] as
-    ``doubled``), its AMBs' command gains K_c (y = K_c X unfiltered), their filters' a, and M^-1."""
+    """The rotor between samples: X' = A X + B y (X = (x, x'), x = z or [z; conj z] as ``doubled``; by default as
+    SpeedSystem.of decides), its digital AMBs' command gains K_c (y = K_c X unfiltered) and their filters' a.  What
+    does not depend on the spin speed (the plant, M^-1, B, K_c) is built once; :meth:`a_at` gives A at a speed."""
 
-    doubled: bool
-    a: np.ndarray
-    b: np.ndarray
-    gain: np.ndarray
-    a_filter: np.ndarray
-    m_inv: np.ndarray
-
-    @classmethod
-    def of(cls, model: Model, speed: float, doubled_form: bool | None = None) -> Plant:
-        T = period_of(model)
-        plant, dofs = _plant(model)
-        system = SpeedSystem.of(plant, speed, doubled_form)
-        m, d, k = (a.toarray() for a in (system.M, system.D, system.K))
-        n = m.shape[0]
-        ambs = digital_ambs(model)
-        columns = list(zip(dofs, ambs, strict=True))
-        if system.doubled:                           # (z, conj z): each AMB acts on conj z alike
-            columns += [(model.n_dof + dof, amb) for dof, amb in zip(dofs, ambs, strict=True)]
+    def __init__(self, model: Model, doubled: bool | None = None):
+        self.period = period_of(model)
+        self.plant, _ = _plant(model)
+        self.doubled = not model.is_isotropic if doubled is None else doubled
+        columns = force_columns(model, digital_ambs(model), self.doubled)
+        n = model.n_dof * (2 if self.doubled else 1)
         e = np.zeros((n, len(columns)))
-        gain = np.zeros((len(columns), 2 * n))
-        for j, (dof, (_, s)) in enumerate(columns):
+        self.gain = np.zeros((len(columns), 2 * n))
+        for j, (dof, s) in enumerate(columns):
             e[dof, j] = 1.0
-            gain[j, dof], gain[j, n + dof] = s.kp, s.kd
-        a_filter = np.array([math.exp(-2 * math.pi * s.lowpass * T) if s.lowpass else 0.0
-                             for _, (_, s) in columns])
-        m_inv = la.inv(m)
-        a = np.block([[np.zeros((n, n)), np.eye(n)], [-m_inv @ k, -m_inv @ d]])
-        b = np.vstack([np.zeros((n, len(columns))), -m_inv @ e])          # the force on the node is -y
-        return cls(system.doubled, a, b, gain, a_filter, m_inv)
+            self.gain[j, dof], self.gain[j, n + dof] = s.kp, s.kd
+        self.a_filter = np.array([s.filter_pole for _, s in columns])
+        m = SpeedSystem.of(self.plant, 0.0, self.doubled).M.toarray()
+        self.m_inv = la.inv(m)
+        self.b = np.vstack([np.zeros((n, len(columns))), -self.m_inv @ e])          # the force on the node is -y
+
+    def a_at(self, speed: float) -> np.ndarray:
+        """A at spin ``speed`` (the gyroscopic term, and any other bearing's coefficients there)."""
+        system = SpeedSystem.of(self.plant, speed, self.doubled)
+        n = self.m_inv.shape[0]
+        return np.block([[np.zeros((n, n)), np.eye(n)],
+                         [-self.m_inv @ system.K.toarray(), -self.m_inv @ system.D.toarray()]])
 
     def closed_loop(self, phi: np.ndarray, gamma: np.ndarray) -> np.ndarray:
         """The map of (X_k, y_{k-1}) from one period's Phi and Gamma (module docstring)."""
@@ -163,10 +155,10 @@ class Plant:
 
 def closed_loop(model: Model, speed: float) -> np.ndarray:
     """The sampled system's closed-loop map over one sample period at spin ``speed`` (module docstring)."""
-    T = period_of(model)
-    p = Plant.of(model, speed)
-    size, inputs = p.a.shape[0], p.b.shape[1]
-    lifted = la.expm(np.block([[p.a, p.b], [np.zeros((inputs, size + inputs))]]) * T)
+    p = Plant(model)
+    a = p.a_at(speed)
+    size, inputs = a.shape[0], p.b.shape[1]
+    lifted = la.expm(np.block([[a, p.b], [np.zeros((inputs, size + inputs))]]) * p.period)
     return p.closed_loop(lifted[:size, :size], lifted[:size, size:])
 
 

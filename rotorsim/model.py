@@ -439,6 +439,12 @@ class Support:
         return self.sample_period > 0
 
     @property
+    def filter_pole(self) -> float:
+        """a = exp(-2 pi lowpass sample_period): its digital controller's low-pass, y_k = a y_{k-1} + (1 - a) u_k
+        (0 without one)."""
+        return math.exp(-2 * math.pi * self.lowpass * self.sample_period) if self.lowpass else 0.0
+
+    @property
     def equivalent_k(self) -> float:
         """Stiffness (N/m) in the eigen analysis: k of a spring, kp - ks of an AMB, 0 when pinned
         (a bearing's coefficients are in :attr:`bearing`)."""

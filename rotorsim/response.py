@@ -192,24 +192,27 @@ class SteadySolver:
         places = default_probes(model) if probes is None else [float(p) for p in probes]
         found = [node_dof(model, at, f"probe {k}") for k, at in enumerate(places, 1)]
         warn_outside_tables(model, speeds)
-        if isinstance(self._bands, SampledBands):
-            self._bands.check_stable(speeds)
-        forward, backward = self.parts(speeds, [dof for _, dof in found])
+        forward, backward = self.parts(speeds, [dof for _, dof in found], check_stable=True)
         return SteadyResponse(speeds, self.excitations,
                               tuple(ProbeResponse(at, node, forward[:, k], backward[:, k])
                                     for k, (at, (node, _)) in enumerate(zip(places, found, strict=True))))
 
-    def parts(self, speeds, dofs, frequencies=None) -> tuple[np.ndarray, np.ndarray]:
+    def parts(self, speeds, dofs, frequencies=None, check_stable: bool = False) -> tuple[np.ndarray, np.ndarray]:
         """Z+ and Z- (speeds, len(dofs)) at the free z DOF ``dofs``.
 
         ``frequencies`` (rad/s, one per speed) replaces the whirl frequency Omega / |n| in the inertia and
         damping terms, the forces and the gyroscopic and bearing terms staying those of the spin speed: the
         steady state of a time integrator whose discrete frequency differs from Omega
-        (:mod:`verification.steady`, Newmark's tan(Omega h / 2) warping)."""
+        (:mod:`verification.steady`, Newmark's tan(Omega h / 2) warping); with digital AMBs it is the forcing
+        frequency of the sampled system.  ``check_stable``: with digital AMBs, an InputError where the sampled
+        system is unstable (:class:`rotorsim.sampled_steady.SampledBands`); the continuous equations need none."""
         speeds = np.asarray(speeds, dtype=float)
         whirl = speeds / self.ratio if frequencies is None else np.asarray(frequencies, dtype=float)
         rhs = (speeds[:, None] ** 2 * self._unbalance + self._constant)[:, :, None]
-        x = self._bands.solve(speeds, whirl, rhs)[:, :, 0]
+        if isinstance(self._bands, SampledBands):
+            x = self._bands.solve(speeds, whirl, rhs, check_stable)[:, :, 0]
+        else:
+            x = self._bands.solve(speeds, whirl, rhs)[:, :, 0]
         dofs = np.asarray(dofs, dtype=np.int64)
         return x[:, 2 * dofs], x[:, 2 * dofs + 1]
 
@@ -241,7 +244,8 @@ def steady_response(model: Model, excitations, speeds, probes=None) -> SteadyRes
     ------
     InputError
         For an excitation or probe off a node or at a pinned support, no excitation or speed, a speed
-        that is negative or not finite, or a speed where the undamped system is singular.
+        that is negative or not finite, a speed where the undamped system is singular, or, with digital AMBs,
+        a speed where the sampled system is unstable (it has no steady response).
     """
     return SteadySolver(model, excitations).response(speeds, probes)
 

@@ -35,36 +35,43 @@ from .errors import InputError
 
 
 class SampledBands:
-    """The sampled system's steady response to forces x(t) = X e^{j w t} at spin speeds Omega, one dense solve per
-    speed (module docstring); rows interleaved as :class:`rotorsim.speed_system.HarmonicBands`' [z_0, conj z_0, ...]."""
+    """The sampled system's steady response to forces x(t) = X e^{j w t} at spin speeds Omega, one matrix
+    exponential and one dense solve per speed (module docstring); rows interleaved as
+    :class:`rotorsim.speed_system.HarmonicBands`' [z_0, conj z_0, ...].  The parts that do not depend on the speed
+    (:class:`rotorsim.amb_sampled.Plant`) are built once, for z alone (isotropic) and for (z, conj z)."""
 
     def __init__(self, model: Model):
         self.model = model
         self.period = period_of(model)
         self.n = 2 * model.n_dof
         self.doubled = not model.is_isotropic
+        self._plants = {self.doubled: Plant(model, self.doubled)}
+
+    def _plant(self, doubled: bool) -> Plant:
+        if doubled not in self._plants:
+            self._plants[doubled] = Plant(self.model, doubled)
+        return self._plants[doubled]
 
     def _parts(self, speed: float, frequency: float, forces: np.ndarray, doubled: bool):
         """The closed-loop map at ``speed`` and Gamma_f of ``forces`` (rows of x: z, or z; conj z, as ``doubled``;
         columns) at ``frequency``."""
-        p = Plant.of(self.model, speed, doubled_form=doubled)
-        size, inputs, columns = p.a.shape[0], p.b.shape[1], forces.shape[1]
+        p = self._plant(doubled)
+        a = p.a_at(speed)
+        size, inputs, columns = a.shape[0], p.b.shape[1], forces.shape[1]
         push = np.vstack([np.zeros((size // 2, columns)), p.m_inv @ forces])
         lifted = np.zeros((size + inputs + columns,) * 2, dtype=complex)
-        lifted[:size, :size], lifted[:size, size:size + inputs], lifted[:size, size + inputs:] = p.a, p.b, push
+        lifted[:size, :size], lifted[:size, size:size + inputs], lifted[:size, size + inputs:] = a, p.b, push
         lifted[size + inputs:, size + inputs:] = 1j * frequency * np.eye(columns)
         e = la.expm(lifted * self.period)
         loop = p.closed_loop(e[:size, :size], e[:size, size:size + inputs])
         return loop, e[:size, size + inputs:]
 
-    def loop(self, speed: float) -> np.ndarray:
-        """The closed-loop map of (X_k, y_{k-1}) at ``speed``: in z alone on an isotropic rotor (its forward and
-        backward modes together), else in (z, conj z)."""
-        return self._parts(speed, 0.0, np.zeros((self.n // (1 if self.doubled else 2), 0)), self.doubled)[0]
-
-    def _steady(self, speed: float, w: float, forces: np.ndarray, doubled: bool) -> np.ndarray:
-        """The rows of x of the steady state at the sample instants for ``forces`` e^{j w t}."""
+    def _steady(self, speed: float, w: float, forces: np.ndarray, doubled: bool, check: bool) -> np.ndarray:
+        """The rows of x of the steady state at the sample instants for ``forces`` e^{j w t} (``check``: refuse an
+        unstable map first, :meth:`check_stable`'s error)."""
         loop, gamma_f = self._parts(speed, w, forces, doubled)
+        if check:
+            self._refuse_unstable(speed, float(np.abs(np.linalg.eigvals(loop)).max()))
         lhs = np.exp(1j * w * self.period) * np.eye(loop.shape[0]) - loop
         right = np.vstack([gamma_f, np.zeros((loop.shape[0] - gamma_f.shape[0], gamma_f.shape[1]))])
         with warnings.catch_warnings():      # its rows mix metres, m/s and newtons: LAPACK's rcond misleads
@@ -79,14 +86,15 @@ class SampledBands:
                              "add damping or move the speed")
         return state[:forces.shape[0]]
 
-    def solve(self, speeds, frequencies, rhs: np.ndarray) -> np.ndarray:
+    def solve(self, speeds, frequencies, rhs: np.ndarray, check_stable: bool = False) -> np.ndarray:
         """X (speeds, 2 n, columns), interleaved, at the sample instants, for forces rhs (speeds, 2 n, columns).
 
         On an isotropic rotor z and conj z do not couple: the z rows are solved in z at w, the conj z rows as the
-        conjugate of z's response to their conjugate at -w (half the size each).
+        conjugate of z's response to their conjugate at -w (half the size each; the map in z holds every mode).
 
         Raises InputError where e^{j w T} is an eigenvalue of the closed-loop map exactly (an undamped sampled
-        mode at the forcing frequency: no finite solution)."""
+        mode at the forcing frequency: no finite solution), and with ``check_stable`` where the map is unstable
+        (its spectral radius from the same map, at no second exponential)."""
         speeds = np.asarray(speeds, dtype=float)
         frequencies = np.asarray(frequencies, dtype=float)
         out = np.zeros(rhs.shape, dtype=complex)
@@ -94,22 +102,28 @@ class SampledBands:
         for i, (speed, w) in enumerate(zip(speeds, frequencies, strict=True)):
             forward, backward = rhs[i, 0::2], rhs[i, 1::2]
             if self.doubled:
-                x = self._steady(float(speed), float(w), np.concatenate([forward, backward]), True)
+                x = self._steady(float(speed), float(w), np.concatenate([forward, backward]), True, check_stable)
                 out[i, 0::2], out[i, 1::2] = x[:half], x[half:]
                 continue
-            if np.any(forward):
-                out[i, 0::2] = self._steady(float(speed), float(w), forward, False)
+            check = check_stable
+            if np.any(forward) or not np.any(backward):
+                out[i, 0::2] = self._steady(float(speed), float(w), forward, False, check)
+                check = False
             if np.any(backward):
-                out[i, 1::2] = np.conj(self._steady(float(speed), -float(w), np.conj(backward), False))
+                out[i, 1::2] = np.conj(self._steady(float(speed), -float(w), np.conj(backward), False, check))
         return out
 
     def check_stable(self, speeds) -> None:
         """InputError at the first of ``speeds`` where the sampled system is unstable (spectral radius >= 1): it
         has no steady response there, only a growing one."""
+        forms = self.doubled
         for speed in np.asarray(speeds, dtype=float):
-            radius = float(np.abs(np.linalg.eigvals(self.loop(float(speed)))).max())
-            if radius >= 1.0:
-                raise InputError(f"the sampled system (digital AMBs, sample period {self.period:g} s) is unstable at "
-                                 f"spin speed {speed:g} rad/s (spectral radius {radius:.6f}): it has no steady "
-                                 "response; a shorter sample_period or a higher lowpass stabilises it "
-                                 "(`rotorsim modal` names the growing root)")
+            loop = self._parts(float(speed), 0.0, np.zeros((self.n // (1 if forms else 2), 0)), forms)[0]
+            self._refuse_unstable(float(speed), float(np.abs(np.linalg.eigvals(loop)).max()))
+
+    def _refuse_unstable(self, speed: float, radius: float) -> None:
+        if radius >= 1.0:
+            raise InputError(f"the sampled system (digital AMBs, sample period {self.period:g} s) is unstable at "
+                             f"spin speed {speed:g} rad/s (spectral radius {radius:.6f}): it has no steady "
+                             "response; a shorter sample_period or a higher lowpass stabilises it "
+                             "(`rotorsim modal` names the growing root)")

@@ -14,6 +14,7 @@ from rotorsim.cli import main
 from rotorsim.cosim.driven_system import build_driven_system, coupling_error, run_driven_system
 from rotorsim.drive.engine import DrivenEngine, DrivenRequest
 from rotorsim.drive.files import load_drive
+from rotorsim.errors import InputError
 from rotorsim.excitation import Unbalance
 from rotorsim.io import load_rotor
 
@@ -104,3 +105,22 @@ def test_system_and_cosim_commands(tmp_path, capsys):
     assert abs(c["final_speed"] - p["final_speed"]) < 1.2 * cosim["cosim"]["predicted_speed_error"]
     assert main(["cosim", str(ssp), "--duration", "1", "--from", "3", "--no-log"]) == 2
     assert "is torque-driven" in capsys.readouterr().err
+
+
+def test_a_driven_package_refuses_an_unstable_machine_or_loop(tmp_path):
+    """driven_step, before any run: digital controllers whose sampled system is unstable (T = 200 us, 1 kHz
+    low-pass) are refused naming the growing root; so is a given step at which the continuous controllers' loop is
+    unstable; a given step that does not divide the controllers' sample period runs unanalysed."""
+    from rotorsim.cosim.driven_system import driven_step
+
+    text = open("verification/cases/two-disc-amb-digital.toml").read()
+    path = tmp_path / "unstable.toml"
+    path.write_text(text.replace("sample_period = 1e-4", "sample_period = 2e-4").replace("lowpass = 2000.0",
+                                                                                         "lowpass = 1000.0"))
+    with pytest.raises(InputError, match=r"the sampled system \(digital AMBs every 0.0002 s\) is unstable at spin"):
+        driven_step(assemble(load_rotor(path)), 4e-5, [250.0, 300.0])
+    continuous = assemble(load_rotor("verification/cases/stiff-amb.toml"))
+    with pytest.raises(InputError, match="the co-simulated loop at the communication step 5e-05 s is unstable"):
+        driven_step(continuous, 3e-5, [100.0, 200.0], given=5e-5)
+    digital = assemble(load_rotor("verification/cases/two-disc-amb-digital.toml"))
+    assert driven_step(digital, 4e-5, [250.0, 300.0], given=3e-5) == (3e-5, 4.5e-5, None)

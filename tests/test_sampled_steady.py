@@ -179,3 +179,15 @@ def test_an_engine_that_does_not_sample_predicts_the_continuous_machine():
     sampled, ideal = (expect(m, for_ratio(1.0, 0.4, 1e-4), 0.4, 288.84, 1.0, "forward", [285.9, 817.4], 6)
                       for m in (assemble(rotor), reference))
     assert sampled.zeta < 0.35 * ideal.zeta
+
+
+def test_the_steady_response_check_predicts_what_its_engines_run():
+    """verify --response runs the numpy or FMU engine, which run the continuous controllers: its plan predicts that
+    continuous machine (the continuous case's response to 1e-12), with a warning."""
+    from verification.steady import plan_response
+
+    with pytest.warns(RotorWarning, match="continuous controllers"):
+        plan = plan_response(load_rotor(DIGITAL), [270.0], [Unbalance(0.4, 1e-4)], [0.4])
+    reference = steady_response(assemble(load_rotor(CASE)), [Unbalance(0.4, 1e-4)], [270.0], [0.4]).probes[0]
+    assert abs(plan.response.probes[0].major[0] / reference.major[0] - 1) < 1e-12
+    assert not digital_ambs(plan.model)

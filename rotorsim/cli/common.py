@@ -128,10 +128,12 @@ def model_doc(model: Model) -> dict:
 
 
 def sample_period(model: Model) -> float | None:
-    """The digital AMBs' sample period (s), None without them."""
-    from ..amb_sampled import digital_ambs, period_of
+    """The digital AMBs' one sample period (s), None without them (or with several: the sampled analysis refuses
+    those, naming them, where it is asked for)."""
+    from ..amb_sampled import digital_ambs
 
-    return period_of(model) if digital_ambs(model) else None
+    periods = {s.sample_period for _, s in digital_ambs(model)}
+    return periods.pop() if len(periods) == 1 else None
 
 
 def sampled_text(model: Model) -> str:

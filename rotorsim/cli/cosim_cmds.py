@@ -256,13 +256,8 @@ def _continuous_step(args, model, internal_step: float, profile):
     if not choice.stable:
         worst = choice.worst
         largest = search.largest(start=args.communication_step)
-        text = (f"--communication-step {args.communication_step:.3g} s: the co-simulated loop is unstable at spin "
-                f"{worst.speed:.6g} rad/s: a mode at {worst.growth_frequency:.6g} rad/s grows at "
-                f"{worst.growth_rate:.4g} 1/s (spectral radius {worst.spectral_radius:.6f}); the largest stable "
-                f"step is {largest.step:.3g} s")
-        if not args.allow_unstable:
-            raise UsageError(text + " (--allow-unstable runs it anyway)")
-        warnings.warn(RotorWarning(text + "; run anyway (--allow-unstable)", "unstable step"), stacklevel=2)
+        _unstable(args, lp.unstable_text(f"--communication-step {args.communication_step:.3g} s: the co-simulated "
+                                         "loop", worst) + f"; the largest stable step is {largest.step:.3g} s")
     elif not choice.accurate(top):
         warnings.warn(RotorWarning(f"--communication-step {args.communication_step:.3g} s is stable but not "
                                    f"accurate: {_worst_error(choice, top)}", "inaccurate step"), stacklevel=2)
@@ -289,15 +284,14 @@ def _digital_step(args, model, internal_step: float, profile):
 
     T = period_of(model)
     speeds, top = lp.run_speeds(profile.omega)
-    machine = max((sampled_modes(model, w, 4) for w in speeds), key=lambda a: a.spectral_radius)
+    sampled = {w: sampled_modes(model, w, 4) for w in speeds}
+    machine = max(sampled.values(), key=lambda a: a.spectral_radius)
     if not machine.stable:
-        _unstable(args, f"the sampled system (digital AMBs every {T:.4g} s) is unstable at spin {machine.speed:.6g} "
-                        f"rad/s: a mode at {machine.growth_frequency:.6g} rad/s grows at {machine.growth_rate:.4g} 1/s "
-                        f"(spectral radius {machine.spectral_radius:.6f}); a shorter sample_period or a higher "
-                        "lowpass stabilises it")
+        _unstable(args, lp.unstable_text(f"the sampled system (digital AMBs every {T:.4g} s)", machine)
+                  + "; a shorter sample_period or a higher lowpass stabilises it")
     lead_steps = 0.0 if args.no_compensation else lp.COMPENSATION
     given = None if args.communication_step is None else step_nanoseconds(args.communication_step) * 1e-9
-    sampled_doc = {**machine.as_dict(), "stable": machine.stable}
+    sampled_doc = machine.as_dict()
     if given is not None and abs(T / given - round(T / given)) > 1e-6:
         warnings.warn(RotorWarning(f"--communication-step {given:.4g} s does not divide the controllers' sample "
                                    f"period {T:.4g} s: their samples fall inside steps, on held inputs (not "
@@ -306,14 +300,13 @@ def _digital_step(args, model, internal_step: float, profile):
         return choice, (f"digital controllers sampling every {T:.4g} s: communication step {given:.3g} s, not a "
                         "divisor of T: the co-simulation is not analysed",), \
             {"stable": None, "reference": "sampled system", "sampled": sampled_doc, "lead": choice.lead}
-    choice = digital_choice(model, internal_step, profile.omega, lead_steps, step=given)
+    choice = digital_choice(model, internal_step, profile.omega, lead_steps, step=given, sampled=sampled)
     if given is not None and not choice.stable:
         worst = choice.worst
-        _unstable(args, f"--communication-step {given:.3g} s: the co-simulation of the digital controllers is "
-                        f"unstable at spin {worst.speed:.6g} rad/s: a mode at {worst.growth_frequency:.6g} rad/s grows "
-                        f"at {worst.growth_rate:.4g} 1/s (spectral radius {worst.spectral_radius:.6f}) where the "
-                        f"sampled system is stable; the default step is "
-                        f"{digital_choice(model, internal_step, profile.omega, lead_steps).step:.3g} s")
+        default = digital_choice(model, internal_step, profile.omega, lead_steps, sampled=sampled).step
+        _unstable(args, lp.unstable_text(f"--communication-step {given:.3g} s: the co-simulation of the digital "
+                                         "controllers", worst) + f" where the sampled system is stable; the default "
+                  f"step is {default:.3g} s")
     error = _worst_error(choice, top, SAMPLED)
     if given is not None and choice.stable and not choice.accurate(top):
         warnings.warn(RotorWarning(f"--communication-step {given:.3g} s is stable but not accurate: {error}",

@@ -9,7 +9,7 @@ from ..simulation import Engine
 
 ENGINES = ("fmu", "python", "cosim")   # the first is the default
 #: How a report names an engine when its name alone hides a choice (docs/cosim.md, section 4).
-ENGINE_LABELS = {"cosim": "cosim, libcosim step H = each run's internal step, bearing loop delay 2H"}
+ENGINE_LABELS = {"cosim": "cosim, libcosim at each run's step from the loop analysis (below), controllers compensated"}
 
 
 @contextmanager

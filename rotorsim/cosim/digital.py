@@ -64,7 +64,7 @@ def period_map(model: Model, step: float, internal_step: float, speed: float, le
     for j, (dof, s) in enumerate(rotor.columns):
         k_c[j, dof], k_c[j, n + dof] = s.kp, s.kd
         k_s[j, dof], k_s[j, n + dof] = s.ks, s.ks * lead
-        a[j] = math.exp(-2 * math.pi * s.lowpass * T) if s.lowpass else 0.0
+        a[j] = s.filter_pole
     size = 2 * n + 2 * m
     x, u, y = slice(0, 2 * n), slice(2 * n, 2 * n + m), slice(2 * n + m, size)
     keep, filt = np.diag(a), np.diag(1 - a) @ k_c
@@ -115,13 +115,13 @@ class _Root:
 
 
 def digital_choice(model: Model, internal_step: float, omega, lead_steps: float = COMPENSATION,
-                   step: float | None = None) -> StepChoice:
+                   step: float | None = None, sampled=None) -> StepChoice:
     """The co-simulation of ``model``'s package over the profile speeds ``omega`` (:func:`rotorsim.cosim.loop.
     run_speeds`) at ``step``, or by default at the largest T / N that is stable and accurate there (module
-    docstring)."""
+    docstring); ``sampled``: the sampled system's analyses at those speeds, when already made."""
     speeds, top = run_speeds(omega)
     T = period_of(model)
-    sampled = {w: sampled_modes(model, w, 4) for w in speeds}
+    sampled = sampled or {w: sampled_modes(model, w, 4) for w in speeds}
 
     def at(h: float) -> StepChoice:
         lead = lead_steps * h

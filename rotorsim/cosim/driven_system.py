@@ -36,7 +36,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..amb_sampled import digital_ambs
+from ..amb_sampled import digital_ambs, period_of, sampled_modes
 from ..assembly import Model
 from ..drive.curves import Drive, TableCurve
 from ..drive.engine import DrivenResult
@@ -50,7 +50,7 @@ from ..polar_inertia import polar_inertia
 from ..simulation import RunInterrupted, default_nodes, progress_stride
 from .digital import digital_choice
 from .engine import NANOSECONDS, CosimError, CosimRun, step_nanoseconds
-from .loop import COMPENSATION, LoopSearch, StepChoice, run_choice, run_speeds
+from .loop import COMPENSATION, LoopSearch, StepChoice, run_choice, run_speeds, unstable_text
 from .motor_fmu import build_motor_fmu
 from .ports import amb_supports, without_ambs
 from .ssp import Component, Connection, write_ssp
@@ -124,15 +124,31 @@ def driven_step(model: Model, internal_step: float, speeds, lead_steps: float = 
     AMB controllers' lead (s) and the loop analysed there: without AMBs ``given`` or the rotor's internal step, no
     loop; with continuous ones the largest step from the internal step down that is stable and accurate
     (:func:`rotorsim.cosim.loop.run_choice`); with digital ones :func:`rotorsim.cosim.digital.digital_choice`.
-    A ``given`` step is analysed, not changed."""
+    A ``given`` step is analysed, not changed (with digital controllers, one that does not divide their sample
+    period runs unanalysed: loop None).
+
+    Raises InputError for a sampled system (digital controllers) unstable over ``speeds``, naming its growing
+    root, and for a loop the analysis finds unstable at the step (:func:`rotorsim.cosim.loop.unstable_text`)."""
     if not amb_supports(model):
         return (internal_step if given is None else given), 0.0, None
+    speed_list, _ = run_speeds(speeds)
     if digital_ambs(model):
-        choice = digital_choice(model, internal_step, speeds, lead_steps, step=given)
+        sampled = {w: sampled_modes(model, w, 4) for w in speed_list}
+        machine = max(sampled.values(), key=lambda a: a.spectral_radius)
+        if not machine.stable:
+            raise InputError(unstable_text(f"the sampled system (digital AMBs every {period_of(model):.4g} s)",
+                                          machine))
+        T = period_of(model)
+        if given is not None and abs(T / given - round(T / given)) > 1e-6:
+            return given, lead_steps * given, None
+        choice = digital_choice(model, internal_step, speeds, lead_steps, step=given, sampled=sampled)
     elif given is not None:
-        choice = LoopSearch(model, internal_step, run_speeds(speeds)[0], lead_steps=lead_steps).at(given)
+        choice = LoopSearch(model, internal_step, speed_list, lead_steps=lead_steps).at(given)
     else:
         choice = run_choice(model, internal_step, speeds, lead_steps, start=internal_step)
+    if not choice.stable:
+        raise InputError(unstable_text(f"the co-simulated loop at the communication step {choice.step:.3g} s",
+                                      choice.worst))
     H = step_nanoseconds(choice.step) / NANOSECONDS
     return H, lead_steps * H, choice
 

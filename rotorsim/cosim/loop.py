@@ -39,7 +39,7 @@ from ..errors import InputError
 from ..modal import modal
 from ..model import Support
 from ..speed_system import SpeedSystem
-from .ports import amb_supports, without_ambs
+from .ports import amb_supports, force_columns, without_ambs
 
 #: H / h0 within this of an integer takes that many internal steps (as model_step.c's GRID_SNAP).
 GRID_SNAP = 1e-9
@@ -135,18 +135,13 @@ class RotorStep:
 
     @classmethod
     def of(cls, model: Model, communication_step: float, internal_step: float, speed: float) -> RotorStep:
-        free, nodes = without_ambs(model)
+        free, _ = without_ambs(model)
         system = SpeedSystem.of(free, speed)
         n = system.M.shape[0]
         steps = internal_steps(communication_step, internal_step)
         p, q = _step_map(system, communication_step / steps)
-        ambs = [s for _, s in amb_supports(model)]
-        half = model.n_dof
         # Each port's force acts on its z DOF (and, in the (z, conj z) form, its conjugate on conj z).
-        dofs = [int(model.z_dof(node)) for node in nodes]    # type: ignore[arg-type]  # an AMB's node is never pinned
-        columns = [(dof, s) for dof, s in zip(dofs, ambs, strict=True)]
-        if system.doubled:
-            columns += [(half + dof, s) for dof, s in zip(dofs, ambs, strict=True)]
+        columns = force_columns(model, amb_supports(model), system.doubled)
         e = np.zeros((n, len(columns)))
         for j, (dof, _) in enumerate(columns):
             e[dof, j] = 1.0
@@ -296,6 +291,13 @@ class LoopSearch:
             step /= STEP_FACTOR
         raise InputError(f"no communication step down to {smallest:g} s keeps the co-simulated loop stable"
                          + ("" if top_frequency is None else " and accurate"))
+
+
+def unstable_text(what: str, worst) -> str:
+    """One line: ``what`` is unstable at the spin of ``worst`` (an analysis: its speed, growth_frequency, growth_rate
+    and spectral_radius), naming its growing root."""
+    return (f"{what} is unstable at spin {worst.speed:.6g} rad/s: a mode at {worst.growth_frequency:.6g} rad/s grows "
+            f"at {worst.growth_rate:.4g} 1/s (spectral radius {worst.spectral_radius:.6f})")
 
 
 def run_speeds(omega) -> tuple[list[float], float]:

@@ -34,6 +34,13 @@ def amb_supports(model: Model) -> list[tuple[int, Support]]:
     return sorted((rotor.node_at(s.at), s) for s in rotor.supports if s.type == "amb")
 
 
+def force_columns(model: Model, ambs, doubled: bool) -> list[tuple[int, Support]]:
+    """(row, support) of each AMB's force in the equations of motion: its z DOF, and in the (z, conj z) form
+    (``doubled``) its conj z row too (``ambs``: (node, support) pairs; their nodes move)."""
+    columns = [(int(model.z_dof(node)), s) for node, s in ambs]       # type: ignore[arg-type]
+    return columns + [(model.n_dof + dof, s) for dof, s in columns] if doubled else columns
+
+
 def without_ambs(model: Model) -> tuple[Model, list[int]]:
     """The model without its AMBs' equivalent springs and dampers, and the AMBs' nodes (the ports)."""
     ambs = amb_supports(model)

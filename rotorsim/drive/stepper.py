@@ -112,7 +112,7 @@ class DrivenStepper:
         self._unbalance = np.zeros(n, dtype=complex)     # sum me e^{j beta} on each z DOF
         self._unbalance[unbalances.dofs] = unbalances.mc
         self._coef[5, 0] = self._coef[8, 0] = -1.0       # - C v*, - K z* (columns: G, C, K times z*, v*, a, v)
-        self._ab = np.empty_like(self.base.sg)           # the step's matrix, overwritten by its LU each step
+        self._ab = np.empty_like(self.base.sg)           # the step's matrix, built here each step (zgbsv copies it)
 
     def _spin_terms(self, a: np.ndarray, e: complex, gz: np.ndarray) -> tuple[list[float], complex]:
         """Per column of ``a``: sum me Im(a_d conj u) - (1/2) Im(z^H G a) (gz = G z, e = e^{j phi}), the lateral

@@ -140,8 +140,9 @@ class RotorSlave:
             raise FMICallException(function="fmi2DoStep", status=status)
 
     def buffer_vrs(self, nodes, rows: int) -> list[int]:
-        """Value references of ``rows`` buffered samples, row after row: angle, then x, y of each node
-        (the layout of rotorsim/fmu/variables.py, row 0's from the model description)."""
+        """Value references of ``rows`` buffered samples, row after row: angle, then x, y of each node, then a
+        torque-driven FMU's spin columns (the layout of rotorsim/fmu/variables.py, row 0's from the model
+        description)."""
         driven = "buffer0_speed" in self.vrs          # a torque-driven FMU's rows end with its spin columns
         spin = [self.vrs[f"buffer0_{name}"] for name, _, _ in v.DRIVE_BUFFER_COLUMNS] if driven else []
         row = np.array([self.vrs["buffer0_angle"]] + [self.vrs[f"buffer0_{axis}_{i}"] for i in nodes

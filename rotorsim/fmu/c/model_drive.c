@@ -101,14 +101,8 @@ static void band_product(const Model *m, const double *A, const cplx *x, cplx *y
     }
 }
 
-/* Im(conj(u) b_d) - (1/2) Im(gz^H b): the lateral motion's share of J alpha for the acceleration b. */
-static double spin_term(const Model *m, cplx u, int dof, const cplx *b) {
-    double im = 0;
-    for (int i = 0; i < m->d->n_dof; i++) im += m->gz[i].re * b[i].im - m->gz[i].im * b[i].re;
-    return (u.re * b[dof].im - u.im * b[dof].re) - 0.5 * im;
-}
-
-/* spin_term of rhs and of rhs2 in one pass. */
+/* Im(conj(u) b_d) - (1/2) Im(gz^H b), the lateral motion's share of J alpha for the acceleration b, of b = rhs
+ * and of b = rhs2 in one pass. */
 static void spin_terms(const Model *m, cplx u, int dof, double *of_rhs, double *of_rhs2) {
     double im = 0, im2 = 0;
     for (int i = 0; i < m->d->n_dof; i++) {
@@ -193,10 +187,10 @@ int drive_start(Model *m) {
     m->rhs2[dof].re += u.im;                          /* - j u */
     m->rhs2[dof].im -= u.re;
     if (solve_two(m, m->d->M, 0.0)) return -1;
-    double T, dT;
+    double T, dT, of_rhs, of_rhs2;
     net_torque(m, W, m->s.time - m->s.origin, &T, &dT);
-    const double alpha = (T - spin_term(m, u, dof, m->rhs) - p->gravity * u.re) /
-                         (p->inertia + spin_term(m, u, dof, m->rhs2));
+    spin_terms(m, u, dof, &of_rhs, &of_rhs2);
+    const double alpha = (T - of_rhs - p->gravity * u.re) / (p->inertia + of_rhs2);
     for (int i = 0; i < n; i++) {
         m->a[i].re = m->rhs[i].re + alpha * m->rhs2[i].re;
         m->a[i].im = m->rhs[i].im + alpha * m->rhs2[i].im;

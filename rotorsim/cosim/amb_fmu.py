@@ -59,21 +59,12 @@ Examples
 from __future__ import annotations
 
 import math
-import xml.etree.ElementTree as ET
 from pathlib import Path
 
 from ..clibs import AMB_FMU
 from ..errors import RotorInputError
-from ..fmu.export import (
-    BLANK_GUID,
-    _package_version,
-    _write_atomically,
-    content_guid,
-    fixed_files,
-    library,
-    model_identifier,
-)
-from ..fmu.model_description import document, header, real_variable
+from ..fmu.export import fixed_files, library, model_identifier, write_with_content_guid
+from ..fmu.model_description import package_version, real_fmu_description
 from ..model import Support
 
 SOURCES = AMB_FMU.sources
@@ -102,11 +93,12 @@ VARIABLES = (
 UNITS = {"m": {"m": "1"}, "m/s": {"m": "1", "s": "-1"}, "N": {"kg": "1", "m": "1", "s": "-2"},
          "N/m": {"kg": "1", "s": "-2"}, "N.s/m": {"kg": "1", "s": "-1"}, "s": {"s": "1"},
          "Hz": {"s": "-1"}}
-#: Each output's inputs (1-based indices into VARIABLES): fx on x and vx, fy on y and vy.
-DEPENDENCIES = {"fx": "1 3", "fy": "2 4"}
+#: Each output's inputs: fx on x and vx, fy on y and vy.
+DEPENDENCIES = {"fx": ["x", "vx"], "fy": ["y", "vy"]}
 #: ... and, as InitialUnknowns (FMI 2.0 section 2.2.8: on the inputs and the parameters with initial =
-#: "exact"), on the parameters kp, kd, ks, lead, sample_period, lowpass too.
-INITIAL_DEPENDENCIES = {name: deps + " 7 8 9 10 11 12" for name, deps in DEPENDENCIES.items()}
+#: "exact"), on the parameters too.
+PARAMETERS = [name for name, _, causality, _, _ in VARIABLES if causality == "parameter"]
+INITIAL_DEPENDENCIES = {name: deps + PARAMETERS for name, deps in DEPENDENCIES.items()}
 
 
 def amb_library() -> bytes:
@@ -148,22 +140,12 @@ def build_amb_fmu(path, kp: float, kd: float, ks: float = 0.0, binary: bytes | N
         return {"modelDescription.xml": _model_description(guid, ident, gains), "resources/amb.txt": text.encode(),
                 **fixed}
 
-    _write_atomically(path, files(content_guid(files(BLANK_GUID))))
-    return path
+    return write_with_content_guid(path, files)
 
 
 def _model_description(guid: str, identifier: str, gains: dict[str, float]) -> bytes:
-    root = header(guid=guid, model_name="rotorsim AMB controller", identifier=identifier,
-                  description="PD magnetic-bearing controller: f = -(kp - ks) z - kd z', optionally sampled and "
-                              "low-passed", sources=SOURCES,
-                  version=_package_version(), units=UNITS, interpolates=False)
-    mv = ET.SubElement(root, "ModelVariables")
-    for name, vr, causality, unit, text in VARIABLES:
-        real_variable(mv, name, vr, causality, unit, text, gains.get(name, 0.0), minimum="0")
-    structure = ET.SubElement(root, "ModelStructure")
-    index = {name: str(i) for i, (name, *_) in enumerate(VARIABLES, 1)}
-    for tag, dependencies in (("Outputs", DEPENDENCIES), ("InitialUnknowns", INITIAL_DEPENDENCIES)):
-        group = ET.SubElement(structure, tag)
-        for name, deps in dependencies.items():
-            ET.SubElement(group, "Unknown", {"index": index[name], "dependencies": deps})
-    return document(root)
+    return real_fmu_description(
+        guid=guid, identifier=identifier, model_name="rotorsim AMB controller",
+        description="PD magnetic-bearing controller: f = -(kp - ks) z - kd z', optionally sampled and low-passed",
+        sources=SOURCES, version=package_version(), units=UNITS, variables=VARIABLES, starts=gains,
+        structure={"Outputs": DEPENDENCIES, "InitialUnknowns": INITIAL_DEPENDENCIES}, minimum="0")

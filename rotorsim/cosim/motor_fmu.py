@@ -35,22 +35,13 @@ Examples
 """
 from __future__ import annotations
 
-import xml.etree.ElementTree as ET
 from pathlib import Path
 
 from ..clibs import MOTOR_FMU
 from ..drive.curves import DCMotor, Drive, InductionMotor, TableCurve
 from ..fmu.drive_fmu import table_pieces
-from ..fmu.export import (
-    BLANK_GUID,
-    _package_version,
-    _write_atomically,
-    content_guid,
-    fixed_files,
-    library,
-    model_identifier,
-)
-from ..fmu.model_description import document, header, real_variable
+from ..fmu.export import fixed_files, library, model_identifier, write_with_content_guid
+from ..fmu.model_description import package_version, real_fmu_description
 
 SOURCES = MOTOR_FMU.sources
 
@@ -110,24 +101,17 @@ def build_motor_fmu(path, drive: Drive, binary: bytes | None = None) -> Path:
         return {"modelDescription.xml": _model_description(guid, ident, drive, values),
                 "resources/motor.txt": text.encode(), **fixed}
 
-    _write_atomically(path, files(content_guid(files(BLANK_GUID))))
-    return path
+    return write_with_content_guid(path, files)
 
 
 def _model_description(guid: str, identifier: str, drive: Drive, values: dict[str, float]) -> bytes:
-    root = header(guid=guid, model_name=f"rotorsim drive: {drive.name}", identifier=identifier,
-                  description=f"a {drive.kind} drive's torque-speed curve: torque = motor - load - drag speed",
-                  sources=SOURCES, version=_package_version(), units=UNITS, interpolates=False)
-    mv = ET.SubElement(root, "ModelVariables")
-    listed = [v for v in VARIABLES if v[2] != "parameter" or v[0] in values]
-    for name, vr, causality, unit, text in listed:
-        real_variable(mv, name, vr, causality, unit, text, values.get(name, 0.0))
-    structure = ET.SubElement(root, "ModelStructure")
-    index = {name: str(i) for i, (name, *_) in enumerate(listed, 1)}
-    params = " ".join(index[name] for name in values)
-    for tag, extra in (("Outputs", ""), ("InitialUnknowns", " " + params)):
-        group = ET.SubElement(structure, tag)
-        for name in ("torque", "motor_torque"):
-            ET.SubElement(group, "Unknown", {"index": index[name], "dependencies": "1" + extra})
-        ET.SubElement(group, "Unknown", {"index": index["supply"], "dependencies": extra.strip()})
-    return document(root)
+    """The torques depend on the speed, the supply on time alone; as InitialUnknowns on the drive's parameters
+    too (those of its curve, ``values``)."""
+    params = list(values)
+    outputs = {"torque": ["speed"], "motor_torque": ["speed"], "supply": []}
+    return real_fmu_description(
+        guid=guid, identifier=identifier, model_name=f"rotorsim drive: {drive.name}",
+        description=f"a {drive.kind} drive's torque-speed curve: torque = motor - load - drag speed",
+        sources=SOURCES, version=package_version(), units=UNITS,
+        variables=[v for v in VARIABLES if v[2] != "parameter" or v[0] in values], starts=values,
+        structure={"Outputs": outputs, "InitialUnknowns": {k: deps + params for k, deps in outputs.items()}})

@@ -26,7 +26,6 @@ import hashlib
 import re
 import uuid
 import zipfile
-from importlib.metadata import PackageNotFoundError, version
 from pathlib import Path
 
 from ..assembly import Model
@@ -104,13 +103,6 @@ def _labels(model: Model, nodes, excitations) -> list[str]:
     return [", ".join(w for w, s in (("disc", discs), ("excitation", forces)) if n in s) for n in nodes]
 
 
-def _package_version() -> str:
-    try:
-        return version("rotorsim")
-    except PackageNotFoundError:
-        return "unknown"
-
-
 def build_fmu(model: Model, path, excitations, observe=None, internal_step: float | None = None,
               binary: bytes | None = None, ports=(), buffer: int = 0, gravity: float = 0.0,
               drive: Drive | None = None, start_speed: float = 0.0, external: bool = False) -> Path:
@@ -160,7 +152,7 @@ def build_fmu(model: Model, path, excitations, observe=None, internal_step: floa
     def files(guid: str) -> dict[str, bytes]:
         xml = model_description.render(
             table, params, guid=guid, model_name=model.rotor.name, identifier=ident, sources=list(SOURCES),
-            version=_package_version(), extra_units=None if driving is None else drive_fmu.UNITS,
+            version=model_description.package_version(), extra_units=None if driving is None else drive_fmu.UNITS,
             description=f"{model.rotor.name}: {model.rotor.n_elements} elements ({model.scheme}), "
                         f"{model.n_dof} complex DOF, {what} in complex coordinates")
         data, _ = resource.pack(model, params, nodes, ports, buffer, guid=guid)
@@ -169,8 +161,7 @@ def build_fmu(model: Model, path, excitations, observe=None, internal_step: floa
             out["resources/drive.bin"] = drive_fmu.pack_drive(drive, driving, guid)
         return out | fixed
 
-    _write_atomically(path, files("{" + content_guid(files("{" + BLANK_GUID + "}")) + "}"))
-    return path
+    return write_with_content_guid(path, files, braces=True)
 
 
 def _drive_parameters(model: Model, excitations, drive: Drive | None,
@@ -210,6 +201,17 @@ def content_guid(files: dict[str, bytes]) -> str:
         digest.update(b"%s\0%d\0" % (name.encode(), len(data)))
         digest.update(data)
     return str(uuid.UUID(bytes=digest.digest()[:16]))
+
+
+def write_with_content_guid(path: Path, files, braces: bool = False) -> Path:
+    """Write the FMU whose files ``files(guid)`` gives (name -> bytes) to ``path`` atomically, its GUID the
+    :func:`content_guid` of its files written with :data:`BLANK_GUID` (in braces, ``braces``: the rotor FMU's
+    form), and return the path."""
+    def wrap(guid: str) -> str:
+        return "{" + guid + "}" if braces else guid
+
+    _write_atomically(path, files(wrap(content_guid(files(wrap(BLANK_GUID))))))
+    return path
 
 
 def _write_atomically(path: Path, files: dict[str, bytes]) -> None:

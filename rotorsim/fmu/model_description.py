@@ -3,6 +3,7 @@ from __future__ import annotations
 
 import xml.etree.ElementTree as ET
 from datetime import UTC, datetime
+from importlib.metadata import PackageNotFoundError, version
 
 from .parameters import FMUParameters
 from .variables import Variable
@@ -41,6 +42,14 @@ def render(variables: list[Variable], params: FMUParameters, *, guid: str, model
     _variables(ET.SubElement(root, "ModelVariables"), variables, params)
     _structure(ET.SubElement(root, "ModelStructure"), variables)
     return document(root)
+
+
+def package_version() -> str:
+    """rotorsim's installed version, for an FMU's generationTool ("unknown" when not installed)."""
+    try:
+        return version("rotorsim")
+    except PackageNotFoundError:
+        return "unknown"
 
 
 def header(*, guid: str, model_name: str, identifier: str, description: str, sources, version: str,
@@ -123,3 +132,27 @@ def _structure(parent: ET.Element, variables: list[Variable]) -> None:
         group = ET.SubElement(parent, tag)
         for index in outputs:
             ET.SubElement(group, "Unknown", {"index": index, "dependencies": ""})
+
+
+def real_fmu_description(*, guid: str, identifier: str, model_name: str, description: str, sources, version: str,
+                         units: dict[str, dict[str, str]], variables, starts: dict[str, float],
+                         structure: dict[str, dict[str, list[str]]], minimum: str | None = None) -> bytes:
+    """The modelDescription.xml of a small Real-only FMU (the AMB controller's, the drive's).
+
+    ``variables``: (name, value reference, causality, unit, description), in order, each written by
+    :func:`real_variable` with its start from ``starts`` (0 where absent) and ``minimum``; ``structure``:
+    {"Outputs": ..., "InitialUnknowns": ...}, each {output: the names it depends on}, written as 1-based indices
+    into ``variables``."""
+    root = header(guid=guid, model_name=model_name, identifier=identifier, description=description,
+                  sources=sources, version=version, units=units, interpolates=False)
+    mv = ET.SubElement(root, "ModelVariables")
+    for name, vr, causality, unit, text in variables:
+        real_variable(mv, name, vr, causality, unit, text, starts.get(name, 0.0), minimum=minimum)
+    element = ET.SubElement(root, "ModelStructure")
+    index = {name: str(i) for i, (name, *_) in enumerate(variables, 1)}
+    for tag, unknowns in structure.items():
+        group = ET.SubElement(element, tag)
+        for name, dependencies in unknowns.items():
+            ET.SubElement(group, "Unknown", {"index": index[name],
+                                             "dependencies": " ".join(index[d] for d in dependencies)})
+    return document(root)

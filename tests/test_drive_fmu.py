@@ -268,5 +268,9 @@ def test_runup_engine_fmu_gives_the_python_verdict(tmp_path, capsys):
     assert doc["drive"]["type"] == "dc" and doc["drive"]["start_speed"] == 10.0
     names = {var.name: var for var in read_model_description(str(out)).modelVariables}
     assert names["speed"].causality == "output" and names["start_speed"].start == "10.0"
+    assert main(["fmu", ROTOR, "-o", str(out), "--drive", STRONG, "--port", "0.25", "--buffer", "4", "--json"]) == 0
+    doc = json.loads(capsys.readouterr().out)
+    names = {var.name for var in read_model_description(str(out)).modelVariables}
+    assert doc["ports_at"] == [0.25] and {"port1_fx", "port1_x", "buffer3_speed", "buffer3_unbalance_torque"} <= names
     assert main(["fmu", ROTOR, "-o", str(out), "--drive", STRONG, "--excitation", "backward"]) == 2
     assert "takes an unbalance" in capsys.readouterr().err

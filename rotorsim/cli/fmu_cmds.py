@@ -61,7 +61,7 @@ def internal_step(args, model) -> float:
     return step
 
 
-def _drive(args, model, ports):
+def _drive(args, model):
     """--drive's drive, checked against what a torque-driven FMU takes (None without --drive)."""
     if args.drive is None:
         if args.start is not None:
@@ -73,8 +73,6 @@ def _drive(args, model, ports):
     if model.bearings:
         raise UsageError("--drive: a torque-driven FMU needs a rotor without bearings (the complex path); this rotor "
                          "has bearings")
-    if ports or args.buffer:
-        raise UsageError(f"--drive: a torque-driven FMU has no {'ports' if ports else 'output buffer'} yet")
     if args.start is not None and args.start < 0:
         raise UsageError(f"--from: the start speed must be >= 0, got {args.start!r} rad/s")
     from .drive_cmds import check_drive_range
@@ -95,7 +93,7 @@ def run_fmu(args) -> int:
     excitation, node = excitation_from_args(args, model)
     step = internal_step(args, model)
     ports = _port_nodes(args, model)
-    drive = _drive(args, model, ports)
+    drive = _drive(args, model)
     start = args.start or 0.0
     build_fmu(model, out, [excitation], internal_step=step, ports=ports, buffer=args.buffer, gravity=args.gravity,
               drive=drive, start_speed=start)

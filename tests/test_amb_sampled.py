@@ -212,3 +212,31 @@ def test_cosim_of_a_digital_package_takes_the_step_its_analysis_chooses(tmp_path
     assert "stable but not accurate" in capsys.readouterr().err
     assert main(["cosim", str(ssp), *ramp, "--communication-step", "3e-5"]) == 0
     assert "does not divide" in capsys.readouterr().err
+
+
+def test_a_continuous_controller_beside_a_digital_one(tmp_path):
+    """stiff-amb.toml with its left AMB digital (T = 50 us, no low-pass) and its right one continuous, in libcosim at
+    T / 5, compensated, at 300 rad/s: the co-simulation's analysis (the continuous controller's PD law on the motion
+    one step old, the digital one's samples) predicts both first modes' measured frequency and damping ratio within
+    1e-6 (measured within 1e-9); treating both as digital put the damping 3.4 % low."""
+    from rotorsim.cli.excitation_args import parse_excitation
+    from rotorsim.cosim.digital import analyse_digital
+    from rotorsim.cosim.engine import run_system
+    from rotorsim.cosim.loop import COMPENSATION
+    from rotorsim.cosim.system import build_system
+    from rotorsim.profiles import SpeedProfile
+    from tests.test_cosim_loop import pencil
+
+    T, speed = 5e-5, 300.0
+    model = digital(T, 0.0, periods=[T, 0.0])
+    assert [s.digital for s in model.rotor.supports if s.type == "amb"] == [True, False]
+    H = T / 5
+    predicted = analyse_digital(model, H, T / 10, speed, 2, lead=COMPENSATION * H)
+    ssp = build_system(model, tmp_path / "mixed.ssp", [parse_excitation("unbalance", 0.2, 1e-4)], internal_step=T / 10)
+    run = run_system(ssp, SpeedProfile.constant(speed, 0.2), H, lead=COMPENSATION * H)
+    every = int(round(2e-4 / H))
+    s = pencil(run.z[run.t >= 0.01, 0][::every], H * every, 6)
+    for mode in predicted.modes:
+        nearest = s[np.argmin(np.abs(np.abs(s.imag) - mode.cosim_frequency))]
+        assert abs(nearest.imag) == pytest.approx(mode.cosim_frequency, rel=1e-6)
+        assert -nearest.real / abs(nearest) == pytest.approx(mode.cosim_damping_ratio, rel=1e-6)

@@ -13,6 +13,9 @@ the rotor's at t_c - H (c/amb_model.c; the master reads every output before it s
   that sample formed from the motion at t_k - H (a y_{k-1} + (1 - a) K_c x(t_k - H)); its step then takes sample
   k from the motion at t_k itself, which it outputs from t_k + H to t_{k+1}.
 
+A continuous controller beside digital ones (sample_period 0 on that AMB) outputs its PD law of the motion at
+t_c - H over every step, as in :func:`rotorsim.cosim.loop.closed_loop`.
+
 With the state (x_c, u_c, y) at t_c (x the rotor's (z, z'), u the ports' forces over the step, y the latest sample)
 one communication step is linear (:class:`rotorsim.cosim.loop.RotorStep` for the rotor FMU's own Newmark steps),
 and the N of one period give the co-simulation's map over T.  Its eigenvalues mu, as s = ln(mu) / T, are compared
@@ -58,13 +61,17 @@ def period_map(model: Model, step: float, internal_step: float, speed: float, le
         raise InputError(f"communication step {step:.6g} s does not divide the sample period {T:.6g} s")
     rotor = RotorStep.of(model, step, internal_step, speed)
     n, m = rotor.n, len(rotor.columns)
-    k_c = np.zeros((m, 2 * n))            # the command's gains: kp z + kd z'
-    k_s = np.zeros((m, 2 * n))            # the actuator's ks (z + lead z')
+    k_c = np.zeros((m, 2 * n))            # a digital controller's command gains: kp z + kd z'
+    k_s = np.zeros((m, 2 * n))            # ... and its actuator's ks (z + lead z')
     a = np.zeros(m)
+    k_0 = np.zeros((m, 2 * n))            # a continuous controller's -(kp - ks) (z + lead z') - kd z' (section 6)
     for j, (dof, s) in enumerate(rotor.columns):
-        k_c[j, dof], k_c[j, n + dof] = s.kp, s.kd
-        k_s[j, dof], k_s[j, n + dof] = s.ks, s.ks * lead
-        a[j] = s.filter_pole
+        if s.digital:
+            k_c[j, dof], k_c[j, n + dof] = s.kp, s.kd
+            k_s[j, dof], k_s[j, n + dof] = s.ks, s.ks * lead
+            a[j] = s.filter_pole
+        else:
+            k_0[j, dof], k_0[j, n + dof] = s.kp - s.ks, s.kd + (s.kp - s.ks) * lead
     size = 2 * n + 2 * m
     x, u, y = slice(0, 2 * n), slice(2 * n, 2 * n + m), slice(2 * n + m, size)
     keep, filt = np.diag(a), np.diag(1 - a) @ k_c
@@ -78,7 +85,7 @@ def period_map(model: Model, step: float, internal_step: float, speed: float, le
         else:
             y_row[:, y] = np.eye(m)
         one[y] = y_row
-        one[u, x] = k_s                                 # the force over the next step: ks C x_c - (output)
+        one[u, x] = k_s - k_0                           # the force over the next step: ks C x_c - (output)
         if j == parts - 1:                              # the next instant is a sample: its output from x_c
             one[u] -= keep @ y_row
             one[u, x] -= filt

@@ -20,11 +20,23 @@ from __future__ import annotations
 
 import numpy as np
 import scipy.sparse as sp
+from scipy.linalg import lapack
 
-from .errors import InputError
+from .errors import InputError, SimulationError
 
 #: The half-bandwidth of every assembled matrix (4 DOF per node, 2 complex per node).
 KD = 3
+
+
+def step_solve(ab: np.ndarray, rhs: np.ndarray, kd: int) -> np.ndarray:
+    """Solve a time step's band system in LAPACK's general band storage ``ab`` (kd extra rows on top for the LU
+    fill-in; zgbsv for complex storage, dgbsv for real), both arrays overwritten where LAPACK can; a
+    SimulationError at a zero pivot."""
+    name = "zgbsv" if ab.dtype.kind == "c" else "dgbsv"
+    _, _, x, info = getattr(lapack, name)(kd, kd, ab, rhs, overwrite_ab=1, overwrite_b=1)
+    if info != 0:
+        raise SimulationError(f"singular step matrix (LAPACK {name} info = {info})")
+    return x
 
 
 def band_rows(a, kd: int = KD) -> np.ndarray:

@@ -30,12 +30,10 @@ from __future__ import annotations
 
 import numpy as np
 import scipy.sparse as sp
-from scipy.linalg import lapack
 
 from .assembly import Model, bearing_terms
-from .bands import KD, band_rows, lapack_band
+from .bands import KD, band_rows, lapack_band, step_solve
 from .bearings import real_form
-from .errors import SimulationError
 
 #: The real half-bandwidth: two real rows per complex DOF.
 KD_REAL = 2 * KD + 1
@@ -99,10 +97,7 @@ class BearingStepper:
         return f.view(float) - self.ck @ np.concatenate([p, q]) - self.g @ (speed * p + 0.5 * accel * q)
 
     def _solve(self, ab, rhs) -> np.ndarray:
-        _, _, x, info = lapack.dgbsv(KD_REAL, KD_REAL, ab, rhs, overwrite_ab=1, overwrite_b=1)
-        if info != 0:
-            raise SimulationError(f"singular step matrix (LAPACK dgbsv info = {info})")
-        return x.view(complex)
+        return step_solve(ab, rhs, KD_REAL).view(complex)
 
     def initial_accel(self, f, speed, accel, z, v, k: int):
         """The acceleration the equation of motion gives for z, v, f at speed, accel (time point k)."""

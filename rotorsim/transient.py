@@ -61,12 +61,10 @@ from __future__ import annotations
 
 import numpy as np
 import scipy.sparse as sp
-from scipy.linalg import lapack
 
 from .assembly import Model
-from .bands import KD, band_rows, lapack_band
+from .bands import KD, band_rows, lapack_band, step_solve
 from .bearing_steps import BearingStepper
-from .errors import SimulationError
 from .excitation import Excitation
 from .profiles import SpeedProfile
 from .simulation import Progress, RunInterrupted, RunRequest, RunupResult, progress_stride, result_of, substeps
@@ -103,10 +101,7 @@ class Stepper:
         return f - cv_kz + 1j * (self.g @ (speed * v + 0.5 * accel * z))
 
     def _solve(self, ab, rhs):
-        _, _, x, info = lapack.zgbsv(KD, KD, ab, rhs, overwrite_ab=1, overwrite_b=1)
-        if info != 0:
-            raise SimulationError(f"singular step matrix (LAPACK zgbsv info = {info})")
-        return x
+        return step_solve(ab, rhs, KD)
 
     def initial_accel(self, f, speed, accel, z, v, k: int = 0):
         """The acceleration the equation of motion gives for z, v, f at speed and accel (k: unused here,

@@ -20,12 +20,11 @@ from __future__ import annotations
 import cmath
 
 import numpy as np
-from scipy.linalg import lapack
 
 from ..assembly import Model, bearing_terms
+from ..bands import step_solve
 from ..bearing_steps import KD_REAL, BearingStepper
 from ..bearings import real_form
-from ..errors import SimulationError
 from .curves import Drive
 from .stepper import DrivenStepper, SpinState, Unbalances
 
@@ -44,12 +43,6 @@ class DrivenBearingStepper(DrivenStepper):
         kb, cb = real_form(terms.k_f, terms.k_b), real_form(terms.c_f, terms.c_b)
         return kb.reshape(1, -1), cb.reshape(1, -1)
 
-    def _real_solve(self, ab: np.ndarray, rhs: np.ndarray) -> np.ndarray:
-        _, _, x, info = lapack.dgbsv(KD_REAL, KD_REAL, ab, rhs, overwrite_ab=1, overwrite_b=1)
-        if info != 0:
-            raise SimulationError(f"singular step matrix (LAPACK dgbsv info = {info})")
-        return x
-
     def _alpha_rhs(self, zs, vs, a, wp, al, h, e) -> np.ndarray:
         """The alpha-derivative of the complex residual (DrivenStepper's coefficients)."""
         cz, cv, ca = self.alpha_coefficients(h)
@@ -62,7 +55,7 @@ class DrivenBearingStepper(DrivenStepper):
         real.blocks = self._state_blocks = self._blocks(speed)
         f, r1, e, gz = self._start_columns(z, speed, angle)
         rhs = np.asfortranarray(np.column_stack([real._rhs(f, speed, 0.0, z, v, 0), r1.view(float)]))
-        x = self._real_solve(real.m.copy(), rhs)
+        x = step_solve(real.m.copy(), rhs, KD_REAL)
         a = np.column_stack([x[:, 0].copy().view(complex), x[:, 1].copy().view(complex)])
         return self._started(a, z, v, speed, angle, e, gz, t)
 
@@ -81,7 +74,7 @@ class DrivenBearingStepper(DrivenStepper):
         ab.ravel()[real.band_at] += (h / 2) * cb[0] + hh * kb[0]
         rhs = np.asfortranarray(np.column_stack([real._rhs(f, wp, al, zs, vs, 0),
                                                  self._alpha_rhs(zs, vs, s.a, wp, al, h, e).view(float)]))
-        x = self._real_solve(ab, rhs)
+        x = step_solve(ab, rhs, KD_REAL)
         a2 = np.column_stack([x[:, 0].copy().view(complex), x[:, 1].copy().view(complex)])
         a, alpha = self._newton(a2, e, self.gt @ zs, wp, al, h, t1)
         return SpinState(np.column_stack([zs + hh * a, vs + (h / 2) * a, a]), ps + hh * alpha,

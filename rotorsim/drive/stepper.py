@@ -40,11 +40,8 @@ from dataclasses import dataclass
 
 import numpy as np
 import scipy.sparse as sp
-from scipy.linalg import lapack
 
 from ..assembly import Model
-from ..bands import KD
-from ..errors import SimulationError
 from ..transient import Stepper
 from .curves import Drive
 
@@ -131,7 +128,7 @@ class DrivenStepper:
         """The accelerations both lines give at rest of the integrator (h = 0): exact, the system being linear
         in (a, alpha) there."""
         f, r1, e, gz = self._start_columns(z, speed, angle)
-        a = self._solve(self.base.m.copy(), np.column_stack([self.base._rhs(f, speed, 0.0, z, v), r1]))
+        a = self.base._solve(self.base.m.copy(), np.column_stack([self.base._rhs(f, speed, 0.0, z, v), r1]))
         return self._started(a, z, v, speed, angle, e, gz, t)
 
     def _start_columns(self, z: np.ndarray, speed: float, angle: float):
@@ -162,12 +159,6 @@ class DrivenStepper:
         """The unbalance force per me e^{j phi} at the predicted speed and acceleration, and its alpha-derivative."""
         force = wp * wp - 1j * al
         return force, h * wp - 1j + 0.25j * h * h * force
-
-    def _solve(self, ab: np.ndarray, rhs: np.ndarray) -> np.ndarray:
-        _, _, x, info = lapack.zgbsv(KD, KD, ab, rhs, overwrite_ab=1, overwrite_b=1)
-        if info != 0:
-            raise SimulationError(f"singular step matrix (LAPACK zgbsv info = {info})")
-        return x
 
     def _set_length(self, h: float) -> None:
         """The coefficients that depend on the step length alone (it changes only where a piece ends)."""
@@ -200,7 +191,7 @@ class DrivenStepper:
         ab = self._ab
         np.multiply(self.base.sg, -1j * sigma, out=ab)
         ab += self._static
-        a2 = self._solve(ab, rhs)
+        a2 = self.base._solve(ab, rhs)
         a, alpha = self._newton(a2, e, y[:, 0], wp, al, h, t1)
         x = np.multiply.outer(a, self._corrector)     # [z* + h^2/4 a, v* + h/2 a, a]
         x[:, :2] += w[:, :2]

@@ -68,7 +68,7 @@ class SampledBands:
 
     def _steady(self, speed: float, w: float, forces: np.ndarray, doubled: bool, check: bool) -> np.ndarray:
         """The rows of x of the steady state at the sample instants for ``forces`` e^{j w t} (``check``: refuse an
-        unstable map first, :meth:`check_stable`'s error)."""
+        unstable map first, :meth:`_refuse_unstable`'s error)."""
         loop, gamma_f = self._parts(speed, w, forces, doubled)
         if check:
             self._refuse_unstable(speed, float(np.abs(np.linalg.eigvals(loop)).max()))
@@ -112,14 +112,6 @@ class SampledBands:
             if np.any(backward):
                 out[i, 1::2] = np.conj(self._steady(float(speed), -float(w), np.conj(backward), False, check))
         return out
-
-    def check_stable(self, speeds) -> None:
-        """InputError at the first of ``speeds`` where the sampled system is unstable (spectral radius >= 1): it
-        has no steady response there, only a growing one."""
-        forms = self.doubled
-        for speed in np.asarray(speeds, dtype=float):
-            loop = self._parts(float(speed), 0.0, np.zeros((self.n // (1 if forms else 2), 0)), forms)[0]
-            self._refuse_unstable(float(speed), float(np.abs(np.linalg.eigvals(loop)).max()))
 
     def _refuse_unstable(self, speed: float, radius: float) -> None:
         if radius >= 1.0:

@@ -235,7 +235,7 @@ def coupling_error(drive: Drive, inertia: float, communication_step: float, t: n
     H = communication_step
     net = np.array([drive.net_torque(float(w), float(s))[0] for w, s in zip(speed, t, strict=True)])
     dt = 1e-7 * max(drive.ramp, 1.0)
-    by_time = np.array([(drive.net_torque(float(w), float(s) + dt)[0] - drive.net_torque(float(w), float(s))[0]) / dt
-                        for w, s in zip(speed, t, strict=True)])
+    by_time = np.array([(drive.net_torque(float(w), float(s) + dt)[0] - now) / dt
+                        for w, s, now in zip(speed, t, net, strict=True)])
     ramp = np.concatenate([[0.0], np.cumsum(0.5 * (by_time[1:] + by_time[:-1]) * np.diff(t))])
     return -(H / inertia) * (SPEED_DELAY * (net - net[0]) - (SPEED_DELAY - TIME_DELAY) * ramp)

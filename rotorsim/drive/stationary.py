@@ -53,11 +53,6 @@ class Stationary:
     def passes(self) -> bool:
         return self.margin > 1.0
 
-    @property
-    def below_free_speed(self) -> bool:
-        """Whether the drive alone would run past this critical speed (its free speed above it, or unbounded)."""
-        return self.free_speed is None or self.free_speed > self.critical
-
     def to_dict(self) -> dict:
         return {"critical": self.critical, "margin": self.margin, "at": self.at, "held_at": self.held_at,
                 "passes": self.passes, "free_speed": self.free_speed}

@@ -278,21 +278,20 @@ def _digital_step(args, model, internal_step: float, profile):
     the largest T / N at which the co-simulation keeps the sampled system's modes; a given one refused when it makes
     the co-simulation unstable, warned of when inaccurate, and, when it does not divide T, run unanalysed (its
     samples fall inside steps).  The controllers compensate the master's delay on the actuator's ks z only."""
-    from ..amb_sampled import period_of, sampled_modes
+    from ..amb_sampled import period_of
     from ..cosim import loop as lp
-    from ..cosim.digital import digital_choice
+    from ..cosim.digital import digital_choice, divides_period, sampled_machine
 
     T = period_of(model)
     speeds, top = lp.run_speeds(profile.omega)
-    sampled = {w: sampled_modes(model, w, 4) for w in speeds}
-    machine = max(sampled.values(), key=lambda a: a.spectral_radius)
+    sampled, machine = sampled_machine(model, speeds)
     if not machine.stable:
         _unstable(args, lp.unstable_text(f"the sampled system (digital AMBs every {T:.4g} s)", machine)
                   + "; a shorter sample_period or a higher lowpass stabilises it")
     lead_steps = 0.0 if args.no_compensation else lp.COMPENSATION
     given = None if args.communication_step is None else step_nanoseconds(args.communication_step) * 1e-9
     sampled_doc = machine.as_dict()
-    if given is not None and abs(T / given - round(T / given)) > 1e-6:
+    if given is not None and not divides_period(T, given):
         warnings.warn(RotorWarning(f"--communication-step {given:.4g} s does not divide the controllers' sample "
                                    f"period {T:.4g} s: their samples fall inside steps, on held inputs (not "
                                    "analysed)", "digital step"), stacklevel=2)

@@ -31,7 +31,7 @@ import math
 
 import numpy as np
 
-from ..amb_sampled import period_of, sampled_modes
+from ..amb_sampled import SampledAnalysis, period_of, sampled_modes
 from ..assembly import Model
 from ..errors import InputError
 from .loop import COMPENSATION, LoopAnalysis, LoopMode, RotorStep, StepChoice, internal_steps, matched_modes, run_speeds
@@ -50,6 +50,19 @@ def divisor_steps(period: float, least: int, most: int = MAX_STEPS) -> list[floa
         raise InputError(f"the controllers' sample period {period:.6g} s is not a whole number of nanoseconds: "
                          "libcosim's steps cannot divide it")
     return [ns // n * 1e-9 for n in range(max(least, 1), most + 1) if ns % n == 0]
+
+
+def sampled_machine(model: Model, speeds) -> tuple[dict, SampledAnalysis]:
+    """The sampled system (the machine itself, :func:`rotorsim.amb_sampled.sampled_modes`) analysed at each of
+    ``speeds``, and the analysis of largest spectral radius among them."""
+    sampled = {float(w): sampled_modes(model, float(w), 4) for w in speeds}
+    return sampled, max(sampled.values(), key=lambda a: a.spectral_radius)
+
+
+def divides_period(period: float, step: float) -> bool:
+    """Whether ``step`` divides the sample period (a whole number of steps within 1e-6): every sample then falls
+    on a communication point."""
+    return abs(period / step - round(period / step)) <= 1e-6
 
 
 def period_map(model: Model, step: float, internal_step: float, speed: float, lead: float = 0.0) -> np.ndarray:
@@ -128,7 +141,7 @@ def digital_choice(model: Model, internal_step: float, omega, lead_steps: float 
     docstring); ``sampled``: the sampled system's analyses at those speeds, when already made."""
     speeds, top = run_speeds(omega)
     T = period_of(model)
-    sampled = sampled or {w: sampled_modes(model, w, 4) for w in speeds}
+    sampled = sampled or sampled_machine(model, speeds)[0]
 
     def at(h: float) -> StepChoice:
         lead = lead_steps * h

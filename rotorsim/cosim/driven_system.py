@@ -36,7 +36,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..amb_sampled import digital_ambs, period_of, sampled_modes
+from ..amb_sampled import digital_ambs, period_of
 from ..assembly import Model
 from ..drive.curves import Drive, TableCurve
 from ..drive.engine import DrivenResult
@@ -48,7 +48,7 @@ from ..fmu.parameters import default_internal_step
 from ..io import rotor_to_toml
 from ..polar_inertia import polar_inertia
 from ..simulation import RunInterrupted, default_nodes, progress_stride
-from .digital import digital_choice
+from .digital import digital_choice, divides_period, sampled_machine
 from .engine import NANOSECONDS, CosimError, CosimRun, step_nanoseconds
 from .loop import COMPENSATION, LoopSearch, StepChoice, run_choice, run_speeds, unstable_text
 from .motor_fmu import build_motor_fmu
@@ -133,13 +133,11 @@ def driven_step(model: Model, internal_step: float, speeds, lead_steps: float = 
         return (internal_step if given is None else given), 0.0, None
     speed_list, _ = run_speeds(speeds)
     if digital_ambs(model):
-        sampled = {w: sampled_modes(model, w, 4) for w in speed_list}
-        machine = max(sampled.values(), key=lambda a: a.spectral_radius)
+        sampled, machine = sampled_machine(model, speed_list)
         if not machine.stable:
             raise InputError(unstable_text(f"the sampled system (digital AMBs every {period_of(model):.4g} s)",
                                           machine))
-        T = period_of(model)
-        if given is not None and abs(T / given - round(T / given)) > 1e-6:
+        if given is not None and not divides_period(period_of(model), given):
             return given, lead_steps * given, None
         choice = digital_choice(model, internal_step, speeds, lead_steps, step=given, sampled=sampled)
     elif given is not None:

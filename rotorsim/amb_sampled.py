@@ -93,6 +93,12 @@ def runs_continuous(rotor: Rotor, engine) -> bool:
     return True
 
 
+def rotor_as_run(rotor: Rotor, engine) -> Rotor:
+    """The machine ``engine`` simulates for ``rotor``: the rotor itself, or, when the engine runs its digital AMBs as
+    continuous controllers (:func:`runs_continuous`, warned of), :func:`continuous_rotor`."""
+    return continuous_rotor(rotor) if runs_continuous(rotor, engine) else rotor
+
+
 def period_of(model: Model) -> float:
     """The one sample period of the model's digital AMBs (they must share it: one controller's clock)."""
     periods = sorted({s.sample_period for _, s in digital_ambs(model)})

@@ -33,7 +33,7 @@ from typing import NamedTuple
 
 import numpy as np
 
-from rotorsim.amb_sampled import continuous_rotor, runs_continuous
+from rotorsim.amb_sampled import rotor_as_run
 from rotorsim.assembly import Model, assemble
 from rotorsim.campbell import CampbellDiagram, CriticalSpeeds, campbell
 from rotorsim.diagnostics.api684 import AF_NO_MARGIN
@@ -271,15 +271,14 @@ def verify(rotor: Rotor, scheme: str = "consistent", modes: int = 2, ratios=(1.0
     go to each run's request: the peak needs only every 10th sample (refined), a recording of the
     runs may want all.
     With digital AMB controllers the prediction is of the sampled system when the engine samples them (libcosim's),
-    else, with a warning, of the continuous machine the engine runs (:func:`rotorsim.amb_sampled.runs_continuous`).
+    else, with a warning, of the continuous machine the engine runs (:func:`rotorsim.amb_sampled.rotor_as_run`).
     ``dt`` replaces each run's own step; it passes :func:`rotorsim.timestep.check_step`
     (``allow_coarse_step``).  ``rate_scale`` multiplies each planned sweep rate: a slower sweep
     (``rate_scale`` < 1) costs time but reads the amplification factor closer to 1/(2 zeta).
     """
     engine = engine or NumpyEngine()
     start = time.perf_counter()
-    if runs_continuous(rotor, engine):     # digital AMBs on an engine that cannot sample them: predict what it runs
-        rotor = continuous_rotor(rotor)
+    rotor = rotor_as_run(rotor, engine)     # digital AMBs on an engine that cannot sample them: predict what it runs
     prediction = assemble(rotor, scheme)
     _check_damped(prediction)
     if not tolerance_pct > 0:

@@ -39,7 +39,7 @@ from dataclasses import dataclass, field
 import numpy as np
 import scipy.linalg as la
 
-from rotorsim.amb_sampled import continuous_rotor, runs_continuous
+from rotorsim.amb_sampled import rotor_as_run
 from rotorsim.assembly import Model, assemble
 from rotorsim.errors import VerificationError
 from rotorsim.modal import DampedMode, modal
@@ -180,8 +180,7 @@ def verify_damping(rotor: Rotor, speed: float, modes: int = 2, scheme: str = "co
         raise VerificationError(f"frequency tolerance must be > 0 %, got {frequency_tolerance_pct}")
     engine = engine or NumpyEngine()
     start = time.perf_counter()
-    if runs_continuous(rotor, engine):        # digital AMBs: the free runs and modal's modes are the continuous ones
-        rotor = continuous_rotor(rotor)
+    rotor = rotor_as_run(rotor, engine)       # digital AMBs: the free runs and modal's modes are the continuous ones
     model = assemble(rotor, scheme)
     predicted = modal(model, [speed], modes=modes)[0].modes
     if len(predicted) < modes:

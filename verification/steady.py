@@ -73,7 +73,7 @@ from dataclasses import dataclass, field, replace
 
 import numpy as np
 
-from rotorsim.amb_sampled import continuous_rotor, runs_continuous
+from rotorsim.amb_sampled import rotor_as_run
 from rotorsim.assembly import Model, assemble
 from rotorsim.errors import VerificationError
 from rotorsim.excitation import Unbalance
@@ -496,8 +496,7 @@ def plan_response(rotor: Rotor, speeds, excitations, probes=None, scheme: str = 
     """The prediction and the runs of :func:`verify_response` (its arguments and errors), nothing run yet;
     with ``gravity`` the transient must fall to :data:`GRAVITY_SETTLE` (the mean is checked to 1e-6).  Its engines
     (numpy, FMU) run digital AMBs as their continuous controllers: so does its prediction, with a warning."""
-    if runs_continuous(rotor, None):
-        rotor = continuous_rotor(rotor)
+    rotor = rotor_as_run(rotor, None)
     if gravity:
         settle = min(settle, GRAVITY_SETTLE)
     speeds = check_arguments(speeds, tolerance_pct, phase_tolerance_deg)

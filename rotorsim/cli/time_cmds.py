@@ -200,11 +200,10 @@ def ramp_error(args, err: ProfileError) -> str:
 def continuous_model(model: Model, engine: str) -> Model:
     """``model``, or, with digital AMBs and an engine that runs them continuous (not cosim; warned of), the
     continuous machine that engine simulates, so that what is predicted beside the run is of it too."""
-    from ..amb_sampled import continuous_rotor, runs_continuous
+    from ..amb_sampled import rotor_as_run
 
-    if engine == "cosim" or not runs_continuous(model.rotor, None):
-        return model
-    return assemble(continuous_rotor(model.rotor), model.scheme)
+    rotor = model.rotor if engine == "cosim" else rotor_as_run(model.rotor, None)
+    return model if rotor is model.rotor else assemble(rotor, model.scheme)
 
 
 def run_runup(args) -> int:

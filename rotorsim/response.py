@@ -209,10 +209,7 @@ class SteadySolver:
         speeds = np.asarray(speeds, dtype=float)
         whirl = speeds / self.ratio if frequencies is None else np.asarray(frequencies, dtype=float)
         rhs = (speeds[:, None] ** 2 * self._unbalance + self._constant)[:, :, None]
-        if isinstance(self._bands, SampledBands):
-            x = self._bands.solve(speeds, whirl, rhs, check_stable)[:, :, 0]
-        else:
-            x = self._bands.solve(speeds, whirl, rhs)[:, :, 0]
+        x = self._bands.solve(speeds, whirl, rhs, check_stable)[:, :, 0]
         dofs = np.asarray(dofs, dtype=np.int64)
         return x[:, 2 * dofs], x[:, 2 * dofs + 1]
 

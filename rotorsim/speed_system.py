@@ -166,8 +166,12 @@ class HarmonicBands:
         fill = np.zeros((len(speeds), KD_DOUBLED, self.n), dtype=complex)
         return np.concatenate([fill, ab], axis=1)
 
-    def solve(self, speeds, frequencies, rhs: np.ndarray) -> np.ndarray:
+    def solve(self, speeds, frequencies, rhs: np.ndarray, check_stable: bool = False) -> np.ndarray:
         """X (speeds, 2 n, columns) with A(Omega_i, w_i) X_i = rhs_i for rhs (speeds, 2 n, columns).
+
+        ``check_stable`` is :class:`rotorsim.sampled_steady.SampledBands`' interface, ignored here: the continuous
+        model's response is the particular solution wherever its equations are not singular (its stability is
+        :mod:`rotorsim.modal`'s to judge), as before digital AMBs.
 
         Raises InputError at a speed where the system is singular to working precision: an exact zero
         pivot, or a pivot below :data:`SUSPECT` times the 1-norm and LAPACK's estimate of the reciprocal

@@ -5,7 +5,6 @@ from ..drive.curves import DriveError
 from ..drive.files import load_drive
 from ..fmu.export import build_fmu
 from ..fmu.parameters import default_internal_step
-from ..polar_inertia import polar_inertia
 from .common import (
     UsageError,
     add_gravity_arg,
@@ -102,7 +101,7 @@ def run_fmu(args) -> int:
            "ports_at": [float(model.node_positions[n]) for n in ports], "buffer": args.buffer}
     if drive is not None:
         doc["drive"] = {"name": drive.name, "type": drive.kind, "file": str(args.drive), "start_speed": start,
-                        "inertia": polar_inertia(model.rotor) + drive.inertia}
+                        "inertia": drive.total_inertia(model.rotor)}
     if args.json:
         print_json(doc)
     else:

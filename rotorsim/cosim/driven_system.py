@@ -46,7 +46,6 @@ from ..excitation import Unbalance
 from ..fmu.export import build_fmu
 from ..fmu.parameters import default_internal_step
 from ..io import rotor_to_toml
-from ..polar_inertia import polar_inertia
 from ..simulation import RunInterrupted, default_nodes, progress_stride
 from .digital import digital_choice, divides_period, sampled_machine
 from .engine import NANOSECONDS, CosimError, CosimRun, step_nanoseconds
@@ -105,7 +104,7 @@ class DrivenSystem:
 
     @property
     def inertia(self) -> float:
-        return polar_inertia(self.model.rotor) + self.drive.inertia
+        return self.drive.total_inertia(self.model.rotor)
 
 
 def read_driven_system(path) -> DrivenSystem:

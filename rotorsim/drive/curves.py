@@ -31,6 +31,7 @@ from scipy.interpolate import PchipInterpolator
 from scipy.optimize import brentq
 
 from ..errors import InputError
+from ..polar_inertia import polar_inertia
 
 
 class DriveError(InputError):
@@ -205,6 +206,10 @@ class Drive:
         """``top`` (the highest speed a run reached) when the curve is a table that ends below it (its torque held
         at the end value there), else None."""
         return top if isinstance(self.curve, TableCurve) and self.curve.beyond(top) else None
+
+    def total_inertia(self, rotor) -> float:
+        """J: ``rotor``'s polar inertia (rotorsim.polar_inertia) and the motor's own (kg m^2)."""
+        return polar_inertia(rotor) + self.inertia
 
     def full_supply_torque(self, speed: float) -> float:
         """The net torque (motor - load - drag) at ``speed`` at full supply (N m)."""

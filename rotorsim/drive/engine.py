@@ -30,7 +30,6 @@ import numpy as np
 from ..assembly import Model
 from ..errors import SimulationError
 from ..excitation import Unbalance
-from ..polar_inertia import polar_inertia
 from ..profiles import SpeedProfile
 from ..simulation import Progress, RunInterrupted, RunRequest, RunRequestError, RunupResult, progress_stride
 from ..transient import Recorder, internal_steps, weight_force
@@ -63,7 +62,7 @@ class DrivenRequest:
             raise RunRequestError(f"the start speed must be >= 0, got {start!r} rad/s", "drive")
         profile = SpeedProfile.constant(float(start), float(duration))
         request = RunRequest.of(model, profile, excitations, dt, observe, snapshots, sample_every, gravity=gravity)
-        inertia = polar_inertia(model.rotor) + drive.inertia
+        inertia = drive.total_inertia(model.rotor)
         if not inertia > 0:
             raise DriveError(f"the polar inertia must be > 0, got {inertia!r} kg m^2 (rotor and motor)")
         drive.check_start(float(start))

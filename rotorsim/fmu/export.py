@@ -32,7 +32,6 @@ from ..assembly import Model
 from ..atomicfile import atomic_write
 from ..clibs import ROTOR_FMU, CLibrary
 from ..drive.curves import Drive
-from ..polar_inertia import polar_inertia
 from ..simulation import default_nodes, observed_nodes
 from . import drive_fmu, model_description, resource
 from .errors import FMUBuildError, FMUInputError
@@ -174,7 +173,7 @@ def _drive_parameters(model: Model, excitations, drive: Drive | None,
         raise FMUInputError(f"start_speed: expected a speed >= 0 (rad/s), got {start_speed!r}")
     if not external:
         drive.check_start(float(start_speed))
-    return drive_fmu.DriveParameters.of(drive, polar_inertia(model.rotor) + drive.inertia, float(start_speed))
+    return drive_fmu.DriveParameters.of(drive, drive.total_inertia(model.rotor), float(start_speed))
 
 
 def source_files(names) -> dict[str, bytes]:

@@ -10,7 +10,6 @@ from ..cosim.engine import step_nanoseconds
 from ..cosim.ports import amb_supports
 from ..cosim.system import build_system, read_system
 from ..errors import RotorWarning
-from ..excitation import DEFAULT_ME, Unbalance
 from .common import UsageError, add_rotor_args, finite_float, load_model, print_json, writable_target
 from .diagnostics_args import add_diagnostics_args
 from .excitation_args import add_excitation_args, excitation_from_args, parse_excitation
@@ -208,10 +207,9 @@ def _run_driven_package(args, info) -> int:
                              "own start speed; give --duration T")
     if args.duration is None or args.duration <= 0:
         raise UsageError(f"{args.ssp} is torque-driven: give --duration T (s, > 0)")
-    system = read_driven_system(args.ssp)
+    system = read_driven_system(args.ssp, info)
     model = system.model
-    notes = info.notes
-    excitation = Unbalance(float(notes.get("at", 0.0)), float(notes.get("amplitude", DEFAULT_ME)))
+    excitation = system.unbalance
     node = model.rotor.node_at(excitation.at)
     if args.communication_step is not None and not 0 < args.communication_step <= args.duration:
         raise UsageError(f"--communication-step must be > 0 and at most --duration ({args.duration:g} s), got "

@@ -107,9 +107,10 @@ class DrivenSystem:
         return self.drive.total_inertia(self.model.rotor)
 
 
-def read_driven_system(path) -> DrivenSystem:
-    """The drive, start speed and rotor of a package of :func:`build_driven_system` (InputError for another)."""
-    info = read_system(path)
+def read_driven_system(path, info=None) -> DrivenSystem:
+    """The drive, start speed and rotor of a package of :func:`build_driven_system` (InputError for another);
+    ``info``: its :func:`rotorsim.cosim.system.read_system`, when the caller has read it already."""
+    info = read_system(path) if info is None else info
     if "drive" not in info.notes:
         raise InputError(f"{path} is a rotorsim system without a drive (build_driven_system writes one)", "ssp")
     notes = info.notes

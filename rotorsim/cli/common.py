@@ -130,10 +130,12 @@ def model_doc(model: Model) -> dict:
 def sample_period(model: Model) -> float | None:
     """The digital AMBs' one sample period (s), None without them (or with several: the sampled analysis refuses
     those, naming them, where it is asked for)."""
-    from ..amb_sampled import digital_ambs
+    from ..amb_sampled import period_of
 
-    periods = {s.sample_period for _, s in digital_ambs(model)}
-    return periods.pop() if len(periods) == 1 else None
+    try:
+        return period_of(model)
+    except InputError:
+        return None
 
 
 def sampled_text(model: Model) -> str:

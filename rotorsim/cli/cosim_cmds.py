@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 import warnings
 
+from ..amb_sampled import digital_ambs
 from ..cosim.amb_fmu import build_amb_fmu
 from ..cosim.engine import step_nanoseconds
 from ..cosim.ports import amb_supports
@@ -97,7 +98,7 @@ def run_system_cmd(args) -> int:
     build_system(model, out, [excitation], internal_step=step,
                  notes={"excitation": args.excitation, "amplitude": args.amplitude, "at": at})
     ambs = [float(model.node_positions[n]) for n, _ in amb_supports(model)]
-    digital = any(s.digital for _, s in amb_supports(model))
+    digital = bool(digital_ambs(model))
     loop = _loop_at_rest(model, step) if ambs and not digital else None
     if digital:
         from ..amb_sampled import sampled_modes
@@ -230,7 +231,7 @@ def communication_step(args, model, internal_step: float, profile):
     the delay unless --no-compensation: by default the largest step both stable and accurate for the modes up
     to the run's top speed; a given one refused when unstable (unless --allow-unstable), warned of when
     inaccurate.  Digital controllers: :func:`_digital_step`."""
-    if any(s.digital for _, s in amb_supports(model)):
+    if digital_ambs(model):
         return _digital_step(args, model, internal_step, profile)
     choice, lines = _continuous_step(args, model, internal_step, profile)
     return choice, lines, choice.as_dict() if choice.analyses else None

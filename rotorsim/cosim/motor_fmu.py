@@ -37,9 +37,10 @@ from __future__ import annotations
 
 from pathlib import Path
 
+import numpy as np
+
 from ..clibs import MOTOR_FMU
 from ..drive.curves import DCMotor, Drive, InductionMotor, TableCurve
-from ..fmu.drive_fmu import table_pieces
 from ..fmu.export import fixed_files, library, model_identifier, write_with_content_guid
 from ..fmu.model_description import package_version, real_fmu_description
 
@@ -81,7 +82,7 @@ def parameters(drive: Drive) -> dict[str, float]:
 
 
 def _table_lines(curve: TableCurve) -> str:
-    speed, pieces = table_pieces(curve)
+    speed, pieces = np.asarray(curve.speed, dtype=float), curve.pieces
     rows = [(x, *piece) for x, piece in zip(speed[:-1], pieces, strict=True)]
     rows.append((curve.speed[-1], 0.0, 0.0, 0.0, curve.torque_values[-1]))
     return f"points {len(rows)}\n" + "".join(" ".join(repr(float(v)) for v in row) + "\n" for row in rows)

@@ -132,6 +132,12 @@ class TableCurve:
         object.__setattr__(self, "_curve", curve)
         object.__setattr__(self, "_slope", curve.derivative())
 
+    @property
+    def pieces(self) -> np.ndarray:
+        """Its PCHIP's polynomial pieces (n_points - 1, 4), highest power first in the offset from each piece's
+        first speed: what the FMUs evaluate (c/drive_curve.c)."""
+        return np.ascontiguousarray(self._curve.c.T)
+
     def _clip(self, speed: float) -> float:
         return min(max(speed, self.speed[0]), self.speed[-1])
 

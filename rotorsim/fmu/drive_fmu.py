@@ -41,7 +41,6 @@ import zlib
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.interpolate import PchipInterpolator
 
 from ..assembly import Model
 from ..drive.curves import DCMotor, Drive, InductionMotor, TableCurve
@@ -152,17 +151,10 @@ def check_drivable(model: Model, excitations) -> None:
                             "rotorsim's python engine", "excitation")
 
 
-def table_pieces(curve: TableCurve) -> tuple[np.ndarray, np.ndarray]:
-    """The table's speeds and PCHIP pieces (n_points - 1, 4), as TableCurve builds them."""
-    speed = np.asarray(curve.speed, dtype=float)
-    pchip = PchipInterpolator(speed, np.asarray(curve.torque_values, dtype=float), extrapolate=False)
-    return speed, np.ascontiguousarray(pchip.c.T)
-
-
 def pack_drive(drive: Drive, params: DriveParameters, guid: str) -> bytes:
     """``resources/drive.bin`` of ``drive`` with defaults ``params``, for the rotor.bin of ``guid``."""
     if isinstance(drive.curve, TableCurve):
-        speed, pieces = table_pieces(drive.curve)
+        speed, pieces = np.asarray(drive.curve.speed, dtype=float), drive.curve.pieces
         body = speed.astype("<f8").tobytes() + pieces.astype("<f8").tobytes()
         points = len(speed)
     else:

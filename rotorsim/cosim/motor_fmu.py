@@ -40,7 +40,7 @@ from pathlib import Path
 import numpy as np
 
 from ..clibs import MOTOR_FMU
-from ..drive.curves import DCMotor, Drive, InductionMotor, TableCurve
+from ..drive.curves import Drive, TableCurve
 from ..fmu.export import fixed_files, library, model_identifier, write_with_content_guid
 from ..fmu.model_description import package_version, real_fmu_description
 
@@ -64,9 +64,7 @@ VARIABLES = (
 )
 UNITS = {"rad/s": {"rad": "1", "s": "-1"}, "N.m": {"kg": "1", "m": "2", "s": "-2"},
          "N.m.s": {"kg": "1", "m": "2", "s": "-1"}, "s": {"s": "1"}}
-#: Each curve's own parameters.
-OWN = {DCMotor: ("stall_torque", "no_load_speed"),
-       InductionMotor: ("breakdown_torque", "synchronous_speed", "breakdown_slip"), TableCurve: ()}
+#: The drive's own parameters (each curve's, its PARAMETERS, come first).
 COMMON = ("load_torque", "drag", "ramp", "start_supply")
 
 
@@ -77,7 +75,7 @@ def motor_library() -> bytes:
 
 def parameters(drive: Drive) -> dict[str, float]:
     """The FMU's parameter values of ``drive``, in resource order."""
-    own = {name: float(getattr(drive.curve, name)) for name in OWN[type(drive.curve)]}
+    own = {name: float(getattr(drive.curve, name)) for name in drive.curve.PARAMETERS}
     return {name: float(getattr(drive, name)) for name in COMMON} | own
 
 

@@ -25,6 +25,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from typing import ClassVar
 
 import numpy as np
 from scipy.interpolate import PchipInterpolator
@@ -54,6 +55,10 @@ def _non_negative(name: str, value: float) -> float:
 class DCMotor:
     """T = stall_torque (s - Omega / no_load_speed) (N m; speeds in rad/s)."""
 
+    #: Its kind's name (drive files, FMUs) and its numbers, in order (the FMUs' curve parameters).
+    KIND: ClassVar[str] = "dc"
+    PARAMETERS: ClassVar[tuple[str, ...]] = ("stall_torque", "no_load_speed")
+
     stall_torque: float
     no_load_speed: float
 
@@ -75,6 +80,9 @@ class DCMotor:
 @dataclass(frozen=True)
 class InductionMotor:
     """Kloss's curve: breakdown_torque (N m) at slip breakdown_slip of synchronous_speed (rad/s)."""
+
+    KIND: ClassVar[str] = "induction"
+    PARAMETERS: ClassVar[tuple[str, ...]] = ("breakdown_torque", "synchronous_speed", "breakdown_slip")
 
     breakdown_torque: float
     synchronous_speed: float
@@ -107,6 +115,9 @@ class InductionMotor:
 @dataclass(frozen=True)
 class TableCurve:
     """T(Omega) through the points (``speed`` strictly increasing from <= 0 ... rad/s, ``torque`` N m)."""
+
+    KIND: ClassVar[str] = "table"
+    PARAMETERS: ClassVar[tuple[str, ...]] = ()         # its points go in an FMU's resource, not its parameters
 
     speed: tuple[float, ...]
     torque_values: tuple[float, ...]
@@ -190,7 +201,7 @@ class Drive:
 
     @property
     def kind(self) -> str:
-        return {DCMotor: "dc", TableCurve: "table", InductionMotor: "induction"}[type(self.curve)]
+        return self.curve.KIND
 
     def supply(self, t: float) -> float:
         """The supply fraction s(t): start_supply rising linearly to 1 over ``ramp`` seconds."""

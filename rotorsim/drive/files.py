@@ -23,9 +23,9 @@ from pathlib import Path
 from ..io import read_document
 from .curves import DCMotor, Drive, DriveError, InductionMotor, TableCurve
 
-CURVES = {"dc": (DCMotor, ("stall_torque", "no_load_speed")),
-          "table": (TableCurve, ("speed", "torque")),
-          "induction": (InductionMotor, ("breakdown_torque", "synchronous_speed", "breakdown_slip"))}
+CURVES = {DCMotor.KIND: (DCMotor, DCMotor.PARAMETERS),
+          TableCurve.KIND: (TableCurve, ("speed", "torque")),          # a table's file keys are its points
+          InductionMotor.KIND: (InductionMotor, InductionMotor.PARAMETERS)}
 COMMON = ("load_torque", "drag", "inertia", "ramp", "start_supply")
 
 

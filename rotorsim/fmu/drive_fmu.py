@@ -56,8 +56,7 @@ assert HEADER.size == 144
 #: drive_curve's values.
 CURVE_CODES = {"dc": 1, "table": 2, "induction": 3}
 #: The parameters of each curve's numbers, at CURVE_A, CURVE_B, CURVE_C.
-CURVE_PARAMETERS = {"dc": ("stall_torque", "no_load_speed"), "table": (),
-                    "induction": ("breakdown_torque", "synchronous_speed", "breakdown_slip")}
+CURVE_PARAMETERS = {c.KIND: c.PARAMETERS for c in (DCMotor, TableCurve, InductionMotor)}
 COMMON = ("load_torque", "drag", "inertia", "ramp", "start_supply", "start_speed")
 #: Units of the drive's variables, beside model_description.UNITS.
 UNITS = {"N.m": {"kg": "1", "m": "2", "s": "-2"}, "N.m.s": {"kg": "1", "m": "2", "s": "-1"},
@@ -95,9 +94,7 @@ class DriveParameters:
     def of(cls, drive: Drive, inertia: float, start_speed: float) -> DriveParameters:
         """The parameters of ``drive`` with total polar inertia ``inertia`` (kg m^2), from ``start_speed``."""
         c = drive.curve
-        numbers = ((c.stall_torque, c.no_load_speed) if isinstance(c, DCMotor) else
-                   (c.breakdown_torque, c.synchronous_speed, c.breakdown_slip) if isinstance(c, InductionMotor)
-                   else ())
+        numbers = [getattr(c, name) for name in c.PARAMETERS]
         curve = tuple(float(x) for x in numbers) + (0.0,) * (3 - len(numbers))
         return cls(drive.kind, (curve[0], curve[1], curve[2]), float(drive.load_torque), float(drive.drag),
                    float(inertia), float(drive.ramp), float(drive.start_supply), float(start_speed))

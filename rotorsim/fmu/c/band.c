@@ -20,11 +20,6 @@
 
 #include <math.h>
 
-static inline cplx cmul(cplx a, cplx b) {
-    cplx r = {a.re * b.re - a.im * b.im, a.re * b.im + a.im * b.re};
-    return r;
-}
-
 int band_lu(cplx *a, cplx *rpiv, int n, int kd) {
     const int w = 2 * kd + 1;
     for (int k = 0; k < n; k++) {

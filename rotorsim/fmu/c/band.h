@@ -7,6 +7,12 @@
 
 typedef struct { double re, im; } cplx;
 
+/* a b */
+static inline cplx cmul(cplx a, cplx b) {
+    cplx r = {a.re * b.re - a.im * b.im, a.re * b.im + a.im * b.re};
+    return r;
+}
+
 /* Factor a in place into unit-lower L and upper U (same band); rpiv[i] = 1 / U[i][i].
  * Returns 0, or i + 1 when pivot i is zero or not finite. */
 ROTORSIM_INTERNAL int band_lu(cplx *a, cplx *rpiv, int n, int kd);

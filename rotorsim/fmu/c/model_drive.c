@@ -36,11 +36,6 @@
 #include "drive_curve.h"
 #include "model_private.h"
 
-static inline cplx cmul(cplx a, cplx b) {
-    cplx r = {a.re * b.re - a.im * b.im, a.re * b.im + a.im * b.re};
-    return r;
-}
-
 /* The drive's curve (drive_curve.h) with the parameters' current numbers. */
 static DriveCurve curve_of(const Model *m) {
     const RotorParams *p = &m->s.p;
@@ -250,9 +245,7 @@ static int driven_step(Model *m, double h, double t1, double tau) {
 }
 
 static int finite_state(const Model *m) {
-    for (int i = 0; i < 3 * m->d->n_dof; i++)
-        if (!isfinite(m->z[i].re) || !isfinite(m->z[i].im)) return 0;
-    return isfinite(m->s.angle) && isfinite(m->s.speed) && isfinite(m->s.accel);
+    return lateral_finite(m) && isfinite(m->s.angle) && isfinite(m->s.speed) && isfinite(m->s.accel);
 }
 
 int drive_advance(Model *m, double tc, double H, long steps, double h, char *msg, size_t len) {

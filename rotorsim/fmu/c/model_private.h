@@ -56,6 +56,8 @@ ROTORSIM_INTERNAL void step_matrices(Model *m, double h);
 ROTORSIM_INTERNAL void step_rhs(Model *m, double W, double dW, double phi);
 /* S = real_part - j sigma G (band storage), factored in place into m->S, m->rpiv: 0, or -1 at a zero pivot. */
 ROTORSIM_INTERNAL int step_factor(Model *m, const double *real_part, double sigma);
+/* Whether z, v and a (one block of 3 n_dof) are all finite. */
+ROTORSIM_INTERNAL int lateral_finite(const Model *m);
 
 /* The torque-driven rotor (model_drive.c), used only when d->drive: the steps of model_advance
  * (`steps` internal steps of h from tc to tc + H), the start (a and accel from the equations at

@@ -170,7 +170,7 @@ static int newmark(Model *m, double h, double tau) {
     return 0;
 }
 
-static int finite_state(const Model *m) {
+int lateral_finite(const Model *m) {
     for (int i = 0; i < 3 * m->d->n_dof; i++)
         if (!isfinite(m->z[i].re) || !isfinite(m->z[i].im)) return 0;
     return 1;
@@ -205,7 +205,7 @@ int model_advance(Model *m, double tc, double H, char *msg, size_t len) {
     m->s.a_speed = m->s.speed;
     m->s.a_speed_der = m->s.speed_der;
     m->s.time = tc + H;
-    if (!finite_state(m) || !isfinite(m->s.angle) || !isfinite(m->s.speed)) {
+    if (!lateral_finite(m) || !isfinite(m->s.angle) || !isfinite(m->s.speed)) {
         snprintf(msg, len, "the state is no longer finite at t = %.17g (inputs too large?)", m->s.time);
         return -1;
     }

@@ -152,20 +152,30 @@ class Plant:
         return np.block([[np.zeros((n, n)), np.eye(n)],
                          [-self.m_inv @ system.K.toarray(), -self.m_inv @ system.D.toarray()]])
 
-    def closed_loop(self, phi: np.ndarray, gamma: np.ndarray) -> np.ndarray:
-        """The map of (X_k, y_{k-1}) from one period's Phi and Gamma (module docstring)."""
+    def over_period(self, speed: float, forces: np.ndarray | None = None,
+                    frequency: float = 0.0) -> tuple[np.ndarray, np.ndarray]:
+        """The closed-loop map of (X_k, y_{k-1}) over one sample period at ``speed`` (module docstring), and the
+        share Gamma_f of X_{k+1} of ``forces`` e^{j frequency t} (rows of x, columns; none by default) from one
+        exponential: the top-right blocks of expm([[A, B, B_f F], [0, 0, 0], [0, 0, j w]] T)."""
+        a = self.a_at(speed)
+        size, inputs = a.shape[0], self.b.shape[1]
+        forces = np.zeros((size // 2, 0)) if forces is None else forces
+        columns = forces.shape[1]
+        lifted = np.zeros((size + inputs + columns,) * 2, dtype=complex)
+        lifted[:size, :size], lifted[:size, size:size + inputs] = a, self.b
+        lifted[size // 2:size, size + inputs:] = self.m_inv @ forces
+        lifted[size + inputs:, size + inputs:] = 1j * frequency * np.eye(columns)
+        e = la.expm(lifted * self.period)
+        phi, gamma = e[:size, :size], e[:size, size:size + inputs]
         keep = np.diag(1 - self.a_filter)
-        return np.block([[phi + gamma @ keep @ self.gain, gamma @ np.diag(self.a_filter)],
+        loop = np.block([[phi + gamma @ keep @ self.gain, gamma @ np.diag(self.a_filter)],
                          [keep @ self.gain, np.diag(self.a_filter)]])
+        return loop, e[:size, size + inputs:]
 
 
 def closed_loop(model: Model, speed: float) -> np.ndarray:
     """The sampled system's closed-loop map over one sample period at spin ``speed`` (module docstring)."""
-    p = Plant(model)
-    a = p.a_at(speed)
-    size, inputs = a.shape[0], p.b.shape[1]
-    lifted = la.expm(np.block([[a, p.b], [np.zeros((inputs, size + inputs))]]) * p.period)
-    return p.closed_loop(lifted[:size, :size], lifted[:size, size:])
+    return Plant(model).over_period(speed)[0]
 
 
 def sampled_modes(model: Model, speed: float, modes: int = 4, continuous=None) -> SampledAnalysis:

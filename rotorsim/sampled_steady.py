@@ -38,38 +38,20 @@ class SampledBands:
     """The sampled system's steady response to forces x(t) = X e^{j w t} at spin speeds Omega, one matrix
     exponential and one dense solve per speed (module docstring); rows interleaved as
     :class:`rotorsim.speed_system.HarmonicBands`' [z_0, conj z_0, ...].  The parts that do not depend on the speed
-    (:class:`rotorsim.amb_sampled.Plant`) are built once, for z alone (isotropic) and for (z, conj z)."""
+    (:class:`rotorsim.amb_sampled.Plant`) are built once."""
 
-    def __init__(self, model: Model):
+    def __init__(self, model: Model, doubled: bool | None = None):
         self.model = model
         self.period = period_of(model)
         self.n = 2 * model.n_dof
-        self.doubled = not model.is_isotropic
-        self._plants = {self.doubled: Plant(model, self.doubled)}
+        #: (z, conj z) together (anisotropic rotors), else z alone; ``doubled`` forces the form.
+        self.doubled = not model.is_isotropic if doubled is None else doubled
+        self.plant = Plant(model, self.doubled)
 
-    def _plant(self, doubled: bool) -> Plant:
-        if doubled not in self._plants:
-            self._plants[doubled] = Plant(self.model, doubled)
-        return self._plants[doubled]
-
-    def _parts(self, speed: float, frequency: float, forces: np.ndarray, doubled: bool):
-        """The closed-loop map at ``speed`` and Gamma_f of ``forces`` (rows of x: z, or z; conj z, as ``doubled``;
-        columns) at ``frequency``."""
-        p = self._plant(doubled)
-        a = p.a_at(speed)
-        size, inputs, columns = a.shape[0], p.b.shape[1], forces.shape[1]
-        push = np.vstack([np.zeros((size // 2, columns)), p.m_inv @ forces])
-        lifted = np.zeros((size + inputs + columns,) * 2, dtype=complex)
-        lifted[:size, :size], lifted[:size, size:size + inputs], lifted[:size, size + inputs:] = a, p.b, push
-        lifted[size + inputs:, size + inputs:] = 1j * frequency * np.eye(columns)
-        e = la.expm(lifted * self.period)
-        loop = p.closed_loop(e[:size, :size], e[:size, size:size + inputs])
-        return loop, e[:size, size + inputs:]
-
-    def _steady(self, speed: float, w: float, forces: np.ndarray, doubled: bool, check: bool) -> np.ndarray:
+    def _steady(self, speed: float, w: float, forces: np.ndarray, check: bool) -> np.ndarray:
         """The rows of x of the steady state at the sample instants for ``forces`` e^{j w t} (``check``: refuse an
         unstable map first, :meth:`_refuse_unstable`'s error)."""
-        loop, gamma_f = self._parts(speed, w, forces, doubled)
+        loop, gamma_f = self.plant.over_period(speed, forces, w)
         if check:
             self._refuse_unstable(speed, float(np.abs(np.linalg.eigvals(loop)).max()))
         lhs = np.exp(1j * w * self.period) * np.eye(loop.shape[0]) - loop
@@ -102,15 +84,15 @@ class SampledBands:
         for i, (speed, w) in enumerate(zip(speeds, frequencies, strict=True)):
             forward, backward = rhs[i, 0::2], rhs[i, 1::2]
             if self.doubled:
-                x = self._steady(float(speed), float(w), np.concatenate([forward, backward]), True, check_stable)
+                x = self._steady(float(speed), float(w), np.concatenate([forward, backward]), check_stable)
                 out[i, 0::2], out[i, 1::2] = x[:half], x[half:]
                 continue
             check = check_stable
             if np.any(forward) or not np.any(backward):
-                out[i, 0::2] = self._steady(float(speed), float(w), forward, False, check)
+                out[i, 0::2] = self._steady(float(speed), float(w), forward, check)
                 check = False
             if np.any(backward):
-                out[i, 1::2] = np.conj(self._steady(float(speed), -float(w), np.conj(backward), False, check))
+                out[i, 1::2] = np.conj(self._steady(float(speed), -float(w), np.conj(backward), check))
         return out
 
     def _refuse_unstable(self, speed: float, radius: float) -> None:

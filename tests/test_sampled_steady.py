@@ -22,6 +22,7 @@ from rotorsim.errors import InputError, RotorWarning
 from rotorsim.excitation import BackwardForce, Unbalance
 from rotorsim.io import load_rotor
 from rotorsim.response import SteadySolver, steady_response
+from rotorsim.sampled_steady import SampledBands
 from rotorsim.speed_system import SpeedSystem
 
 CASE = "verification/cases/two-disc-amb.toml"
@@ -115,7 +116,7 @@ def test_backward_force_and_the_doubled_form():
     for excitation in (Unbalance(0.55, 1e-4), BackwardForce(0.55, 1.0)):
         solver = SteadySolver(model, [excitation])
         half = solver.response([280.0, 300.0], [0.55]).probes[0]
-        solver._bands.doubled = True
+        solver._bands = SampledBands(model, doubled=True)
         whole = solver.response([280.0, 300.0], [0.55]).probes[0]
         scale = half.major.max()
         assert np.abs(half.forward_part - whole.forward_part).max() < 1e-7 * scale

@@ -139,6 +139,9 @@ def run_driven(args, model, excitation, node: int, drive, package=None, communic
                                    "the torque table's last speed: the torque was held at its last value there",
                                    "drive-table"), stacklevel=2)
     t_pk, w_pk, a_pk = run.peak(node, refine=every > 1)
+    if engine == "cosim":              # the rotor FMU steps ceil(H / dt) times a communication step
+        from ..cosim.loop import internal_steps
+        dt = H / internal_steps(H, dt)
     doc = {**model_doc(model), "engine": engine, "excitation": "unbalance", "me": excitation.me,
            "node_at": float(model.node_positions[node]), "duration": args.duration, "dt": dt,
            "steps": int(round(run.t[-1] / dt)), "sample_every": every, "peak_amplitude": a_pk, "peak_speed": w_pk,
